@@ -1,0 +1,1 @@
+"""RVE laws, fitting, workflows and the `rve` command line; imports micro and macro."""

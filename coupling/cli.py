@@ -1,0 +1,77 @@
+"""The `rve` command line: a table of lazily imported sub-command modules.
+
+Each sub-command lives in ``coupling/commands/<name>.py`` and defines
+``add_arguments(parser)`` and ``run(args) -> int``.  Only the chosen module is
+imported, so ``rve --help`` is instant and a broken optional dependency of one
+command never breaks another.  Bad input (``ValueError``, missing files) ends
+with one clear line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMANDS: dict[str, tuple[str, str]] = {
+    "compress": ("coupling.commands.compress", "packing + contact law -> p(alpha) curve"),
+    "fit": ("coupling.commands.fit", "p(alpha) curve -> RVE law file"),
+    "impact": ("coupling.commands.impact", "scene (+ law) -> results file and plots"),
+    "compare": ("coupling.commands.compare", "several laws on the same scenes -> figures + table"),
+    "hugoniot": ("coupling.commands.hugoniot", "Us-up and p-v curves, dense and porous"),
+    "sweep": ("coupling.commands.sweep", "a grid of impact runs on an executor"),
+    "calibrate": ("coupling.commands.calibrate", "fit model parameters to a measured history"),
+    "paper": ("coupling.commands.paper", "reproduce the paper's results into one folder"),
+}
+
+
+def _available() -> dict[str, tuple[str, str]]:
+    """The commands whose module exists in this installation."""
+    found = {}
+    for name, (module, summary) in COMMANDS.items():
+        if importlib.util.find_spec(module) is not None:
+            found[name] = (module, summary)
+    return found
+
+
+def _usage(commands: dict[str, tuple[str, str]]) -> str:
+    width = max(len(n) for n in commands) if commands else 8
+    lines = ["usage: rve <command> [options]", "", "commands:"]
+    lines += [f"  {n:<{width}}  {s}" for n, (_, s) in commands.items()]
+    lines += ["", "Run 'rve <command> --help' for the options of one command."]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    commands = _available()
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage(commands))
+        return 0
+    if argv[0] == "--version":
+        from importlib.metadata import version
+
+        print(version("micro-rve"))
+        return 0
+    name = argv[0]
+    if name not in commands:
+        print(f"rve: error: unknown command '{name}'; choose from {', '.join(commands)}",
+              file=sys.stderr)
+        return 2
+    module = importlib.import_module(commands[name][0])
+    parser = argparse.ArgumentParser(prog=f"rve {name}", description=commands[name][1])
+    module.add_arguments(parser)
+    args = parser.parse_args(argv[1:])
+    try:
+        return int(module.run(args) or 0)
+    except (ValueError, FileNotFoundError, KeyError) as exc:
+        msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+        print(f"rve {name}: error: {msg}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"rve {name}: interrupted; results written so far are kept", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

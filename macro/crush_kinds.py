@@ -1,0 +1,25 @@
+"""Kind codes of crush curves (RVE laws p(alpha)) as the numba kernels see them.
+
+A crush curve reaches the kernels as ``(kind, params)``: an int64 code from this
+module and a contiguous float64 parameter array whose layout the kind defines
+(see ``docs/architecture.md``).
+"""
+
+KIND_CH_SIMPLE = 0
+"""Carroll-Holt, simplified inversion (paper Eqs. 26-27); params [mu_s, Y, alpha0]."""
+KIND_CH_FULL = 1
+"""Carroll-Holt, full three-branch static pore collapse (Eqs. 23-25); params [mu_s, Y, alpha0]."""
+KIND_TABLE = 2
+"""Monotone piecewise-cubic table (macro/crush_learned.py)."""
+KIND_CHEBYSHEV = 3
+"""Chebyshev series on the law's domain (macro/crush_learned.py)."""
+KIND_POLYNOMIAL = 4
+"""Monomial polynomial p = sum c_i alpha^i, paper Eq. 64 (macro/crush_learned.py)."""
+
+KIND_NAMES = {
+    KIND_CH_SIMPLE: "ch_simple",
+    KIND_CH_FULL: "ch_full",
+    KIND_TABLE: "table",
+    KIND_CHEBYSHEV: "chebyshev",
+    KIND_POLYNOMIAL: "polynomial",
+}

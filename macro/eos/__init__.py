@@ -1,0 +1,1 @@
+"""Equations of state: Born-Meyer cold curve, cold mixtures, porous Hugoniot, Mie-Gruneisen."""
