@@ -1,0 +1,315 @@
+"""Quasi-static hydrostatic compression of a packing: protocol, curve, driver.
+
+The protocol (docs/model/dem.md): from the packing's own distension alpha0 = v / v_s0
+(paper Section 2.3.2) the cell and all centres are remapped affinely and isotropically
+in ``steps`` equal steps of alpha down to ``alpha_min``; after each remap the particles
+are relaxed in the fixed cell (FIRE, :mod:`micro.relax`) and the virial stress, energy,
+coordination and residual force are recorded.  With ``unload=True`` the cell is then
+expanded again in steps of the same size until the pressure drops to zero.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["CompressionProtocol", "CompressionCurve", "compress", "CSV_HEADER"]
+
+CSV_HEADER = ("alpha", "pressure_Pa", "sxx_Pa", "syy_Pa", "szz_Pa", "syz_Pa", "sxz_Pa",
+              "sxy_Pa", "coordination", "residual_force_N", "energy_J", "branch")
+
+
+@dataclass(frozen=True)
+class CompressionProtocol:
+    """How to compress: alpha0 -> alpha_min in ``steps`` affine remaps (+ optional unload).
+
+    alpha_min : final distension (> 0; may be below 1, overlapping solid volume)
+    steps : number of loading increments (>= 1)
+    unload : also unload, in steps of the same size, until the pressure reaches zero
+    force_tol_rel : relaxation stops when max_i |f_i| <= tol * mean |f_contact|
+    max_iter : FIRE iterations allowed per step (non-convergence is reported)
+    """
+
+    alpha_min: float = 1.0
+    steps: int = 40
+    unload: bool = False
+    force_tol_rel: float = 1e-6
+    max_iter: int = 100_000
+
+    def __post_init__(self) -> None:
+        a = float(self.alpha_min)
+        if not (math.isfinite(a) and a > 0.0):
+            raise ValueError(f"alpha_min = {self.alpha_min} is out of range; allowed > 0")
+        if int(self.steps) != self.steps or int(self.steps) < 1:
+            raise ValueError(f"steps = {self.steps} is out of range; allowed integer >= 1")
+        t = float(self.force_tol_rel)
+        if not (math.isfinite(t) and 0.0 < t < 1.0):
+            raise ValueError(f"force_tol_rel = {self.force_tol_rel} is out of range; "
+                             "allowed 0 < tol < 1")
+        if int(self.max_iter) != self.max_iter or int(self.max_iter) < 1:
+            raise ValueError(f"max_iter = {self.max_iter} is out of range; allowed integer >= 1")
+        object.__setattr__(self, "alpha_min", a)
+        object.__setattr__(self, "steps", int(self.steps))
+        object.__setattr__(self, "unload", bool(self.unload))
+        object.__setattr__(self, "force_tol_rel", t)
+        object.__setattr__(self, "max_iter", int(self.max_iter))
+
+    def alphas(self, alpha0: float) -> np.ndarray:
+        """Loading targets alpha0 (included), ..., alpha_min: steps + 1 values."""
+        if not (self.alpha_min < alpha0):
+            raise ValueError(f"alpha_min = {self.alpha_min} is out of range; allowed below "
+                             f"the packing's alpha0 = {alpha0:.6g}")
+        return np.linspace(alpha0, self.alpha_min, self.steps + 1)
+
+
+def _ro(a, dtype=np.float64, shape=None) -> np.ndarray:
+    a = np.ascontiguousarray(np.asarray(a, dtype=dtype))
+    if shape is not None:
+        a = a.reshape(shape)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class CompressionCurve:
+    """A p(alpha) curve with the full virial stress (SI units).
+
+    alpha (k,), pressure (k,) [Pa] = -tr(sigma)/3 (positive in compression),
+    stress (k, 6) [Pa] Voigt (xx, yy, zz, yz, xz, xy) of sigma = (1/V) sum f_ij (x) r_ij,
+    coordination (k,) mean contacts per particle, residual_force (k,) max |f_i| [N] after
+    relaxation, energy (k,) stored contact energy [J], branch (k,) int64 0 load, 1 unload,
+    provenance: JSON-able dict (packing, law, protocol, backend, convergence, timing).
+    """
+
+    alpha: np.ndarray
+    pressure: np.ndarray
+    stress: np.ndarray
+    coordination: np.ndarray
+    residual_force: np.ndarray
+    energy: np.ndarray
+    branch: np.ndarray
+    provenance: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        a = _ro(self.alpha).reshape(-1)
+        k = a.shape[0]
+        object.__setattr__(self, "alpha", a)
+        for name in ("pressure", "coordination", "residual_force", "energy"):
+            v = _ro(getattr(self, name)).reshape(-1)
+            if v.shape != (k,):
+                raise ValueError(f"{name} has shape {v.shape}; allowed ({k},) like alpha")
+            object.__setattr__(self, name, v)
+        s = _ro(self.stress)
+        if s.shape != (k, 6):
+            raise ValueError(f"stress has shape {s.shape}; allowed ({k}, 6) Voigt")
+        object.__setattr__(self, "stress", s)
+        b = _ro(self.branch, np.int64).reshape(-1)
+        if b.shape != (k,) or np.any((b != 0) & (b != 1)):
+            raise ValueError("branch must hold one 0 (load) or 1 (unload) per point")
+        object.__setattr__(self, "branch", b)
+        object.__setattr__(self, "provenance", dict(self.provenance))
+
+    def __len__(self) -> int:
+        return int(self.alpha.shape[0])
+
+    def loading(self) -> CompressionCurve:
+        """The loading branch only."""
+        return self._select(self.branch == 0)
+
+    def unloading(self) -> CompressionCurve:
+        """The unloading branch only."""
+        return self._select(self.branch == 1)
+
+    def _select(self, mask) -> CompressionCurve:
+        return CompressionCurve(self.alpha[mask], self.pressure[mask], self.stress[mask],
+                                self.coordination[mask], self.residual_force[mask],
+                                self.energy[mask], self.branch[mask], self.provenance)
+
+    def as_table(self) -> np.ndarray:
+        """(k, 12) float64 in the CSV column order :data:`CSV_HEADER`."""
+        return np.column_stack([self.alpha, self.pressure, self.stress, self.coordination,
+                                self.residual_force, self.energy,
+                                self.branch.astype(np.float64)])
+
+    # ------------------------------------------------------------------ CSV
+    def to_csv(self, path: str | Path) -> None:
+        """CSV: '#' comment lines (one '# provenance: {json}'), header row, one row a point."""
+        path = Path(path)
+        with path.open("w", newline="") as fh:
+            fh.write("# micro-rve compression curve; SI units; pressure = -tr(sigma)/3, "
+                     "positive in compression; stress Voigt xx,yy,zz,yz,xz,xy\n")
+            fh.write(f"# provenance: {json.dumps(self.provenance, default=str)}\n")
+            w = csv.writer(fh)
+            w.writerow(CSV_HEADER)
+            for row in self.as_table():
+                w.writerow([repr(float(v)) for v in row[:-1]] + [str(int(row[-1]))])
+
+    @classmethod
+    def read_csv(cls, path: str | Path) -> CompressionCurve:
+        """Read what :meth:`to_csv` wrote."""
+        path = Path(path)
+        if not path.exists():
+            raise FileNotFoundError(f"curve file {path} does not exist")
+        prov: dict = {}
+        rows = []
+        header = None
+        with path.open() as fh:
+            for line in fh:
+                if line.startswith("#"):
+                    if line.startswith("# provenance:"):
+                        prov = json.loads(line.split(":", 1)[1])
+                    continue
+                if header is None:
+                    header = tuple(c.strip() for c in line.strip().split(","))
+                    if header != CSV_HEADER:
+                        raise ValueError(f"{path} header {header} is not the curve header "
+                                         f"{CSV_HEADER}")
+                    continue
+                if line.strip():
+                    rows.append([float(v) for v in line.strip().split(",")])
+        t = np.array(rows, dtype=np.float64).reshape(-1, len(CSV_HEADER))
+        return cls(t[:, 0], t[:, 1], t[:, 2:8], t[:, 8], t[:, 9], t[:, 10],
+                   t[:, 11].astype(np.int64), prov)
+
+    # ------------------------------------------------------------------ HDF5
+    def to_hdf5(self, path: str | Path, group: str = "/") -> None:
+        """HDF5: datasets alpha, pressure, stress, coordination, residual_force, energy,
+        branch under ``group``; attribute ``provenance`` (JSON) and ``units``."""
+        import h5py
+
+        with h5py.File(path, "a") as f:
+            g = f.require_group(group)
+            for name in ("alpha", "pressure", "stress", "coordination", "residual_force",
+                         "energy", "branch"):
+                if name in g:
+                    del g[name]
+                g.create_dataset(name, data=getattr(self, name))
+            g.attrs["provenance"] = json.dumps(self.provenance, default=str)
+            g.attrs["units"] = json.dumps({"alpha": "1", "pressure": "Pa", "stress": "Pa",
+                                           "coordination": "1", "residual_force": "N",
+                                           "energy": "J", "branch": "0 load, 1 unload"})
+
+    @classmethod
+    def read_hdf5(cls, path: str | Path, group: str = "/") -> CompressionCurve:
+        import h5py
+
+        path = Path(path)
+        if not path.exists():
+            raise FileNotFoundError(f"curve file {path} does not exist")
+        with h5py.File(path, "r") as f:
+            g = f[group]
+            data = {n: g[n][()] for n in ("alpha", "pressure", "stress", "coordination",
+                                          "residual_force", "energy", "branch")}
+            prov = json.loads(g.attrs.get("provenance", "{}"))
+        return cls(provenance=prov, **data)
+
+
+def _law_provenance(law) -> dict:
+    d = {"law": type(law).__name__, "kind": int(law.kind)}
+    for name in ("kappa", "m", "E", "nu", "k"):
+        if hasattr(law, name):
+            v = getattr(law, name)
+            d[name] = list(v) if isinstance(v, tuple) else float(v)
+    return d
+
+
+def compress(packing, law, protocol: CompressionProtocol, progress=None,
+             partial_path: str | Path | None = None) -> CompressionCurve:
+    """Compress ``packing`` with contact ``law`` following ``protocol`` on our numba DEM.
+
+    Each loading step remaps the cell and centres affinely to the next alpha, relaxes the
+    particles (FIRE, fixed cell) to max |f_i| <= force_tol_rel * mean contact force, and
+    records alpha, virial stress and pressure, coordination, residual force and energy.
+    ``progress`` (optional) is called with ``(i_step, n_steps_planned, alpha, p)``.
+    ``partial_path`` (optional CSV) is rewritten after every point.  On
+    ``KeyboardInterrupt`` the points so far are returned with
+    ``provenance["stopped_at"]`` set (and written to ``partial_path``).
+    Non-converged steps are listed in ``provenance["not_converged"]``.
+    """
+    from micro.kernels import check_initial_overlaps
+    from micro.relax import relax
+
+    if not isinstance(protocol, CompressionProtocol):
+        raise ValueError("protocol must be a CompressionProtocol")
+    alpha0 = packing.alpha
+    targets = protocol.alphas(alpha0)
+    check_initial_overlaps(packing, law)
+    t0 = time.perf_counter()
+    rows: list[tuple] = []
+    not_conv: list[dict] = []
+    prov = {
+        "backend": "numba",
+        "packing": {"n": packing.n, "alpha0": alpha0, "cell_m": packing.cell.tolist(),
+                    "material_names": list(packing.material_names),
+                    "mean_diameter_m": float(2.0 * np.mean(packing.radii))},
+        "contact": _law_provenance(law),
+        "protocol": {"alpha_min": protocol.alpha_min, "steps": protocol.steps,
+                     "unload": protocol.unload, "force_tol_rel": protocol.force_tol_rel,
+                     "max_iter": protocol.max_iter},
+        "sign": "pressure = -tr(sigma)/3 > 0 in compression",
+    }
+
+    def make(extra=None) -> CompressionCurve:
+        p = dict(prov)
+        p["not_converged"] = list(not_conv)
+        p["wall_time_s"] = time.perf_counter() - t0
+        if extra:
+            p.update(extra)
+        if rows:
+            t = np.array([r[:-1] for r in rows], dtype=np.float64)
+            br = np.array([r[-1] for r in rows], dtype=np.int64)
+        else:
+            t = np.zeros((0, 11))
+            br = np.zeros(0, np.int64)
+        return CompressionCurve(t[:, 0], t[:, 1], t[:, 2:8], t[:, 8], t[:, 9], t[:, 10], br, p)
+
+    planned = len(targets) + (protocol.steps if protocol.unload else 0)
+    current = packing
+    d_alpha = (alpha0 - protocol.alpha_min) / protocol.steps
+    i_step = 0
+
+    def record(pk, branch):
+        nonlocal current, i_step
+        res = relax(pk, law, force_tol_rel=protocol.force_tol_rel,
+                    max_iter=protocol.max_iter, raise_on_fail=False)
+        current = res.packing
+        if not res.converged:
+            not_conv.append({"step": i_step, "alpha": float(pk.alpha),
+                             "iterations": res.iterations,
+                             "residual_force_N": res.max_force})
+        s = res.stress
+        p = -(s[0] + s[1] + s[2]) / 3.0
+        if not all(math.isfinite(v) for v in (*s, res.energy, res.max_force)):
+            raise FloatingPointError(f"non-finite stress/energy at step {i_step}, "
+                                     f"alpha = {pk.alpha}")
+        rows.append((pk.alpha, p, *s, res.coordination, res.max_force, res.energy, branch))
+        if partial_path is not None:
+            make({"partial": True}).to_csv(partial_path)
+        if progress is not None:
+            progress(i_step, planned, float(pk.alpha), float(p))
+        i_step += 1
+        return p
+
+    try:
+        for a in targets:
+            record(current.scaled_to_alpha(float(a)) if i_step else current, 0)
+        if protocol.unload:
+            a = protocol.alpha_min
+            for _ in range(10 * protocol.steps):
+                a = a + d_alpha
+                p = record(current.scaled_to_alpha(a), 1)
+                if p <= 0.0:
+                    break
+    except KeyboardInterrupt:
+        curve = make({"stopped_at": {"step": i_step, "alpha": float(current.alpha)},
+                      "interrupted": True})
+        if partial_path is not None:
+            curve.to_csv(partial_path)
+        return curve
+    return make()

@@ -1,0 +1,363 @@
+"""Normal contact laws between two spheres: force, energy, stiffness (SI units).
+
+Every law here has the form F = A_ij g(delta, R_i, R_j), with the overlap
+delta = gamma = R_i + R_j - r >= 0 [m] (paper Fig. 8), a pair prefactor A_ij that
+depends only on the two materials, and a shape function g of the overlap and the radii:
+
+=============  ====  =========================================  =========================
+law            kind  g(delta, R_i, R_j)                         A_ij
+=============  ====  =========================================  =========================
+similarity     0     D*^2 (delta / D*)^p, p = 1 + 1/(2m)        K(m) kappa_ij
+Hertz          1     sqrt(R*) delta^(3/2)                       4/3 E*_ij
+linear         2     delta                                      k_ij
+=============  ====  =========================================  =========================
+
+R* = R_i R_j / (R_i + R_j) is the effective radius and D* = 2 R* the effective diameter
+(D* = D for two equal spheres of diameter D).  The derivation of K(m), the choice of D*
+and the mixing rules are in docs/model/contact.md.
+
+The numba kernels see a law as ``(kind, params)`` with
+``params = [exponent, n_materials, A_00, A_01, ..., A_(n-1)(n-1)]`` (row-major matrix):
+exponent is m for the similarity law (unused otherwise).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "KIND_SIMILARITY",
+    "KIND_HERTZ",
+    "KIND_LINEAR",
+    "SimilarityLaw",
+    "HertzLaw",
+    "LinearLaw",
+    "similarity_prefactor",
+    "similarity_contact_radius_factor",
+    "similarity_mean_pressure_factor",
+    "law_from_name",
+]
+
+KIND_SIMILARITY = 0
+KIND_HERTZ = 1
+KIND_LINEAR = 2
+
+
+def _as_tuple(name: str, value, unit: str, lo: float = 0.0, hi: float = math.inf,
+              open_hi: bool = False) -> tuple[float, ...]:
+    vals = (value,) if np.isscalar(value) else tuple(value)
+    if len(vals) < 1:
+        raise ValueError(f"{name} is empty; allowed one value per material")
+    out = []
+    for v in vals:
+        v = float(v)
+        ok = math.isfinite(v) and v > lo and (v < hi if open_hi else v <= hi)
+        if not ok:
+            rng = f"> {lo}" if hi == math.inf else f"{lo} < {name} {'<' if open_hi else '<='} {hi}"
+            raise ValueError(f"{name} = {v}{' ' + unit if unit else ''} is out of range; "
+                             f"allowed {rng}")
+        out.append(v)
+    return tuple(out)
+
+
+def _effective_radius(R_i, R_j):
+    R_i = np.asarray(R_i, dtype=np.float64)
+    R_j = np.asarray(R_j, dtype=np.float64)
+    if np.any(~(R_i > 0)) or np.any(~(R_j > 0)):
+        raise ValueError("radius R_i or R_j <= 0 m is out of range; allowed > 0")
+    return R_i * R_j / (R_i + R_j)
+
+
+def _overlap(delta):
+    d = np.asarray(delta, dtype=np.float64)
+    if np.any(np.isnan(d)):
+        raise ValueError("delta contains NaN; allowed finite overlaps [m]")
+    return np.maximum(d, 0.0)
+
+
+# ---------------------------------------------------------------------- similarity law
+def similarity_mean_pressure_factor(m: float) -> float:
+    """alpha(m) = 3 * 6^(-1/m): mean contact pressure p_m = alpha kappa (a/R*)^(1/m).
+
+    Biwa & Storakers (1995) fit of their similarity solution for a power-law solid
+    sigma = kappa eps^(1/m) (paper Eq. 31); alpha -> 3 (Tabor) for m -> infinity.
+    """
+    return 3.0 * 6.0 ** (-1.0 / m)
+
+
+def similarity_contact_radius_factor(m: float) -> float:
+    """c^2(m) = 1.43 exp(-0.97/m): contact radius a^2 = 2 c^2 R* delta (Biwa & Storakers 1995).
+
+    c^2 < 1/2 means sinking-in, c^2 > 1/2 piling-up; m -> infinity gives 1.43.
+    """
+    return 1.43 * math.exp(-0.97 / m)
+
+
+def similarity_prefactor(m: float) -> float:
+    """K(m) in F = K(m) kappa D*^2 (delta/D*)^(1 + 1/(2m)), for an indenter on a flat.
+
+    From F = pi a^2 p_m with a^2 = 2 c^2 R* delta and p_m = alpha kappa (a/R*)^(1/m):
+    F = pi alpha (2 c^2)^(1 + 1/(2m)) kappa R*^(1 - 1/(2m)) delta^(1 + 1/(2m)), and with
+    D* = 2 R*:  K(m) = pi alpha(m) (2 c^2(m))^(1 + 1/(2m)) 2^(-(1 - 1/(2m))).
+    The two-deformable-sphere contact enters through kappa_ij (see :class:`SimilarityLaw`).
+    """
+    if not (m > 0.0):
+        raise ValueError(f"m = {m} is out of range; allowed > 0")
+    p = 1.0 + 0.5 / m
+    c2 = similarity_contact_radius_factor(m)
+    return math.pi * similarity_mean_pressure_factor(m) * (2.0 * c2) ** p * 2.0 ** (-(2.0 - p))
+
+
+class _LawBase:
+    kind: int
+
+    # shape function g and its integral/derivative, vectorised NumPy
+    def _pair_prefactor(self, mat_i: int, mat_j: int) -> float:
+        n = self.n_materials
+        if not (0 <= mat_i < n and 0 <= mat_j < n):
+            raise ValueError(f"material index ({mat_i}, {mat_j}) is out of range; "
+                             f"allowed 0..{n - 1}")
+        return float(self.params[2 + mat_i * n + mat_j])
+
+    @property
+    def n_materials(self) -> int:
+        return int(self.params[1])
+
+    def force(self, delta, R_i, R_j, mat_i: int = 0, mat_j: int = 0):
+        """Normal repulsive force F(delta) [N] for overlap delta [m] (0 for delta <= 0)."""
+        A = self._pair_prefactor(mat_i, mat_j)
+        return A * self._g(_overlap(delta), _effective_radius(R_i, R_j))
+
+    def energy(self, delta, R_i, R_j, mat_i: int = 0, mat_j: int = 0):
+        """Stored energy U(delta) = integral_0^delta F [J]; zero at first contact."""
+        A = self._pair_prefactor(mat_i, mat_j)
+        return A * self._G(_overlap(delta), _effective_radius(R_i, R_j))
+
+    def stiffness(self, delta, R_i, R_j, mat_i: int = 0, mat_j: int = 0):
+        """Contact stiffness dF/ddelta [N/m]."""
+        A = self._pair_prefactor(mat_i, mat_j)
+        return A * self._dg(_overlap(delta), _effective_radius(R_i, R_j))
+
+    def max_overlap(self, R_i, R_j) -> float:
+        """Largest overlap [m] the law accepts: min(R_i, R_j) (a centre inside the other)."""
+        return float(np.minimum(R_i, R_j))
+
+    def lammps_energy_expression(self, R_i: float | None = None, R_j: float | None = None,
+                                 mat_i: int = 0, mat_j: int = 0) -> str:
+        """Lepton *energy* expression in r [J] for ``pair_style lepton`` (fixed radii).
+
+        With F = B (1 - r/d)^p for r < d = R_i + R_j, E = B d/(p+1) (1 - r/d)^(p+1), so
+        that F = -dE/dr.  ``step(d-r)`` switches it off beyond contact.  Without radii
+        (``R_i = R_j = None``) the expression uses ``radi``/``radj`` of
+        ``pair_style lepton/sphere`` instead.
+        """
+        A = self._pair_prefactor(mat_i, mat_j)
+        return self._lepton(A, R_i, R_j)
+
+    def lammps_sphere_expression(self, mat_i: int = 0, mat_j: int = 0) -> str:
+        """Energy expression with ``radi``/``radj`` for ``pair_style lepton/sphere``."""
+        return self.lammps_energy_expression(None, None, mat_i, mat_j)
+
+
+def _matrix_params(exponent: float, A: np.ndarray) -> np.ndarray:
+    n = A.shape[0]
+    out = np.empty(2 + n * n, dtype=np.float64)
+    out[0] = exponent
+    out[1] = n
+    out[2:] = A.reshape(-1)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True)
+class SimilarityLaw(_LawBase):
+    """Power-law similarity contact (paper Eq. 32; Storakers, Biwa & Larsson 1997).
+
+    F = K(m) kappa_ij D*^2 (delta / D*)^(1 + 1/(2m))   [N]
+
+    kappa [Pa] (one value, or one per material) and m (> 0) of sigma = kappa eps^(1/m)
+    (paper Eq. 31).  Two spheres deform in series at the same contact pressure, so their
+    compliances add: kappa_ij = (kappa_i^(-m) + kappa_j^(-m))^(-1/m) (for equal materials
+    kappa_ii = 2^(-1/m) kappa; for m = 1 the Hertz-like 1/E* = 1/E_i + 1/E_j).  One m for
+    all materials (different m do not mix in closed form; docs/model/contact.md).
+    """
+
+    kappa: float | tuple[float, ...] = 530e6
+    m: float = 3.0
+
+    def __post_init__(self) -> None:
+        kap = _as_tuple("kappa", self.kappa, "Pa")
+        if not (math.isfinite(float(self.m)) and float(self.m) > 0.0):
+            raise ValueError(f"m = {self.m} is out of range; allowed > 0")
+        object.__setattr__(self, "kappa", kap[0] if len(kap) == 1 else kap)
+        object.__setattr__(self, "m", float(self.m))
+        object.__setattr__(self, "_kap", kap)
+
+    kind = KIND_SIMILARITY
+
+    @property
+    def exponent(self) -> float:
+        """p = 1 + 1/(2m), the force exponent."""
+        return 1.0 + 0.5 / self.m
+
+    @property
+    def K(self) -> float:
+        """K(m), see :func:`similarity_prefactor`."""
+        return similarity_prefactor(self.m)
+
+    def kappa_pair(self, mat_i: int = 0, mat_j: int = 0) -> float:
+        """kappa_ij = (kappa_i^-m + kappa_j^-m)^(-1/m) [Pa], computed without overflow."""
+        ki, kj = self._kap[mat_i], self._kap[mat_j]
+        kmin = min(ki, kj)
+        return kmin * ((kmin / ki) ** self.m + (kmin / kj) ** self.m) ** (-1.0 / self.m)
+
+    @property
+    def params(self) -> np.ndarray:
+        n = len(self._kap)
+        A = np.array([[self.K * self.kappa_pair(i, j) for j in range(n)] for i in range(n)])
+        return _matrix_params(self.m, A)
+
+    def _g(self, d, Rs):
+        Ds = 2.0 * Rs
+        return Ds**2 * (d / Ds) ** self.exponent
+
+    def _G(self, d, Rs):
+        Ds = 2.0 * Rs
+        p = self.exponent
+        return Ds**3 * (d / Ds) ** (p + 1.0) / (p + 1.0)
+
+    def _dg(self, d, Rs):
+        Ds = 2.0 * Rs
+        p = self.exponent
+        return p * Ds * (d / Ds) ** (p - 1.0)
+
+    def _lepton(self, A, R_i, R_j):
+        p = self.exponent
+        if R_i is None:
+            d, Ds = "(radi+radj)", "(2*radi*radj/(radi+radj))"
+            # B = A D*^(2-p) d^p
+            return (f"{A!r}*{Ds}^{2.0 - p!r}*{d}^{p!r}*{d}/{p + 1.0!r}"
+                    f"*(1-r/{d})^{p + 1.0!r}*step({d}-r)")
+        Ds = 2.0 * R_i * R_j / (R_i + R_j)
+        d = R_i + R_j
+        B = A * Ds ** (2.0 - p) * d**p
+        return f"{B * d / (p + 1.0)!r}*(1-r/{d!r})^{p + 1.0!r}*step({d!r}-r)"
+
+
+@dataclass(frozen=True)
+class HertzLaw(_LawBase):
+    """Hertz elastic contact: F = 4/3 E*_ij sqrt(R*) delta^(3/2) [N].
+
+    E [Pa] and nu (one value or one per material); 1/E*_ij = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j.
+    """
+
+    E: float | tuple[float, ...] = 200e9
+    nu: float | tuple[float, ...] = 0.3
+
+    kind = KIND_HERTZ
+
+    def __post_init__(self) -> None:
+        E = _as_tuple("E", self.E, "Pa")
+        nu = tuple(float(v) for v in ((self.nu,) if np.isscalar(self.nu) else self.nu))
+        for v in nu:
+            if not (math.isfinite(v) and -1.0 < v < 0.5):
+                raise ValueError(f"nu = {v} is out of range; allowed -1 < nu < 0.5")
+        if len(nu) == 1 and len(E) > 1:
+            nu = nu * len(E)
+        if len(nu) != len(E):
+            raise ValueError(f"nu has {len(nu)} values; allowed {len(E)} to match E")
+        object.__setattr__(self, "E", E[0] if len(E) == 1 else E)
+        object.__setattr__(self, "nu", nu[0] if len(nu) == 1 else nu)
+        object.__setattr__(self, "_E", E)
+        object.__setattr__(self, "_nu", nu)
+
+    def E_star(self, mat_i: int = 0, mat_j: int = 0) -> float:
+        """Effective modulus E*_ij [Pa]."""
+        return 1.0 / ((1 - self._nu[mat_i] ** 2) / self._E[mat_i]
+                      + (1 - self._nu[mat_j] ** 2) / self._E[mat_j])
+
+    @property
+    def exponent(self) -> float:
+        return 1.5
+
+    @property
+    def params(self) -> np.ndarray:
+        n = len(self._E)
+        A = np.array([[4.0 / 3.0 * self.E_star(i, j) for j in range(n)] for i in range(n)])
+        return _matrix_params(1.0, A)
+
+    def _g(self, d, Rs):
+        return np.sqrt(Rs) * d**1.5
+
+    def _G(self, d, Rs):
+        return 0.4 * np.sqrt(Rs) * d**2.5
+
+    def _dg(self, d, Rs):
+        return 1.5 * np.sqrt(Rs) * np.sqrt(d)
+
+    def _lepton(self, A, R_i, R_j):
+        if R_i is None:
+            d, Rs = "(radi+radj)", "(radi*radj/(radi+radj))"
+            return f"{A!r}*0.4*sqrt({Rs})*({d}-r)^2.5*step({d}-r)"
+        Rs = R_i * R_j / (R_i + R_j)
+        d = R_i + R_j
+        return f"{A * 0.4 * math.sqrt(Rs)!r}*({d!r}-r)^2.5*step({d!r}-r)"
+
+
+@dataclass(frozen=True)
+class LinearLaw(_LawBase):
+    """Linear spring: F = k_ij delta [N]; k [N/m] one value or one per material.
+
+    Mixed pairs: springs in series of twice the single stiffness,
+    k_ij = 2 k_i k_j / (k_i + k_j) (k_ii = k_i).
+    """
+
+    k: float | tuple[float, ...] = 1.0
+
+    kind = KIND_LINEAR
+
+    def __post_init__(self) -> None:
+        k = _as_tuple("k", self.k, "N/m")
+        object.__setattr__(self, "k", k[0] if len(k) == 1 else k)
+        object.__setattr__(self, "_k", k)
+
+    @property
+    def exponent(self) -> float:
+        return 1.0
+
+    @property
+    def params(self) -> np.ndarray:
+        k = self._k
+        n = len(k)
+        A = np.array([[2.0 * k[i] * k[j] / (k[i] + k[j]) for j in range(n)] for i in range(n)])
+        return _matrix_params(1.0, A)
+
+    def _g(self, d, Rs):
+        return d * np.ones_like(Rs)
+
+    def _G(self, d, Rs):
+        return 0.5 * d * d * np.ones_like(Rs)
+
+    def _dg(self, d, Rs):
+        return np.where(d > 0.0, 1.0, 0.0) * np.ones_like(Rs)
+
+    def _lepton(self, A, R_i, R_j):
+        if R_i is None:
+            return f"{A!r}*0.5*((radi+radj)-r)^2*step((radi+radj)-r)"
+        d = R_i + R_j
+        return f"{0.5 * A!r}*({d!r}-r)^2*step({d!r}-r)"
+
+
+def law_from_name(name: str, kappa: float = 530e6, m: float = 3.0, E: float = 200e9,
+                  nu: float = 0.3, k: float = 1.0e5):
+    """Build a law by name ("similarity", "hertz", "linear") from CLI-style parameters."""
+    if name == "similarity":
+        return SimilarityLaw(kappa=kappa, m=m)
+    if name == "hertz":
+        return HertzLaw(E=E, nu=nu)
+    if name == "linear":
+        return LinearLaw(k=k)
+    raise ValueError(f"law = {name!r} is not known; allowed similarity, hertz, linear")
