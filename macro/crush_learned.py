@@ -150,8 +150,12 @@ def _polynomial_w(params, alpha):
 
 
 @njit(cache=True)
-def _w(kind, params, alpha):
-    """(w, dw/dalpha) of the law's transformed variable inside its domain."""
+def learned_w(kind, params, alpha):
+    """(w, dw/dalpha) of the law's transformed variable, p = max(w, 0)**e, no clamping.
+
+    Valid for alpha_lo <= alpha <= alpha0; the validation in ``coupling/laws.py`` reads
+    it to catch negative or rising w that ``learned_pressure`` would clamp away.
+    """
     if kind == KIND_TABLE:
         return _table_w(params, alpha)
     elif kind == KIND_CHEBYSHEV:
@@ -165,7 +169,7 @@ def _w(kind, params, alpha):
 def _p_dp_inside(kind, params, alpha):
     """p and dp/dalpha for alpha_lo <= alpha < alpha0, p = max(w, 0)**e."""
     e = params[3]
-    w, dw = _w(kind, params, alpha)
+    w, dw = learned_w(kind, params, alpha)
     if w <= 0.0:
         return 0.0, 0.0
     if e == 1.0:
@@ -232,7 +236,7 @@ def _solve_w(kind, params, target, lo, hi):
         if kind == KIND_TABLE:
             w, dw = _table_w(params, x)
         else:
-            w, dw = _w(kind, params, x)
+            w, dw = learned_w(kind, params, x)
         g = w - target
         if g > 0.0:
             lo = x  # w too large: alpha must grow

@@ -1,0 +1,590 @@
+"""RVE laws p(alpha) on [1, alpha0]: one interface for analytic and learned laws.
+
+Every law is frozen data: ``kind`` (int code of ``macro/crush_kinds.py``) and
+``params`` (contiguous float64, what the numba kernels get), plus a ``provenance``
+dict.  All evaluation goes through the njit evaluators (``macro.crush`` for
+Carroll-Holt, ``macro.crush_learned`` for kinds 2-4), one code path for Python and
+kernels; the Python methods accept scalars or arrays.
+
+Laws:
+
+* :class:`CarrollHolt` (kinds 0/1, paper Eqs. 23-27), maths in ``macro/crush.py``;
+* :class:`TabulatedLaw` (kind 2): monotone PCHIP of ``w = p**(1/e)`` over nodes;
+* :class:`ChebyshevLaw` (kind 3): Chebyshev series of ``w = p**(1/e)``;
+* :class:`PolynomialLaw` (kind 4): the monomial of paper Eq. 64, ``p = sum c_i alpha**i``.
+
+A learned law is validated on construction (finite, ``w >= 0``, ``dw/dalpha <= 0``
+on a dense grid and at the nodes, ``p(alpha0) = 0``, domain inside ``[1, alpha0]``);
+one that fails is refused with a ``ValueError`` saying at which alpha and with what
+value.  Law files are JSON (``save``/``load``/``load_law``), exact to the last bit
+(floats are written with ``repr``).  See docs/model/laws.md.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from macro.crush_kinds import (
+    KIND_CH_FULL,
+    KIND_CH_SIMPLE,
+    KIND_CHEBYSHEV,
+    KIND_NAMES,
+    KIND_POLYNOMIAL,
+    KIND_TABLE,
+)
+from macro.crush_learned import (
+    HEADER,
+    learned_alpha,
+    learned_dpdalpha,
+    learned_pressure,
+    learned_w,
+)
+
+LAW_FILE_FORMAT = "micro-rve law"
+LAW_FILE_VERSION = 1
+
+ALPHA0_BCC = 8.0 / (math.pi * math.sqrt(3.0))
+"""Distension of a BCC packing of touching equal spheres, 1/0.6802 = 1.4702."""
+
+PAPER_TABLE2_MPA = (-3.109e11, 1.62e12, -3.413e12, 3.772e12, -2.32e12, 7.55e11, -1.018e11)
+"""Paper Table 2, c_0..c_6 of Eq. 64 as printed (unit printed as MPa)."""
+
+VALIDATION_POINTS = 2001
+"""Grid points on [alpha_lo, alpha0] at which a learned law is checked."""
+
+
+# ---------------------------------------------------------------------------------
+# kernels: vectorised evaluation of the learned evaluators
+
+
+@njit(cache=True)
+def _learned_pressure_array(kind, params, alpha):
+    out = np.empty(alpha.size)
+    for i in range(alpha.size):
+        out[i] = learned_pressure(kind, params, alpha[i])
+    return out
+
+
+@njit(cache=True)
+def _learned_dpdalpha_array(kind, params, alpha):
+    out = np.empty(alpha.size)
+    for i in range(alpha.size):
+        out[i] = learned_dpdalpha(kind, params, alpha[i])
+    return out
+
+
+@njit(cache=True)
+def _learned_alpha_array(kind, params, p):
+    out = np.empty(p.size)
+    for i in range(p.size):
+        out[i] = learned_alpha(kind, params, p[i])
+    return out
+
+
+@njit(cache=True)
+def _learned_w_array(kind, params, alpha):
+    w = np.empty(alpha.size)
+    dw = np.empty(alpha.size)
+    for i in range(alpha.size):
+        w[i], dw[i] = learned_w(kind, params, alpha[i])
+    return w, dw
+
+
+def _apply(fn_array, kind, params, x):
+    arr = np.asarray(x, dtype=np.float64)
+    out = fn_array(kind, params, np.ascontiguousarray(arr.ravel()))
+    if arr.ndim == 0:
+        return float(out[0])
+    return out.reshape(arr.shape)
+
+
+def _as_params(values) -> np.ndarray:
+    params = np.ascontiguousarray(np.asarray(values, dtype=np.float64))
+    params.setflags(write=False)
+    return params
+
+
+def _check_positive(name, value, unit=""):
+    if not (np.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} = {value!r}{unit} is out of range; allowed > 0 and finite")
+
+
+def _check_alpha0(alpha0):
+    if not (np.isfinite(alpha0) and alpha0 > 1.0):
+        raise ValueError(f"alpha0 = {alpha0!r} is out of range; allowed > 1 and finite")
+
+
+def curve_sha256(alpha, p) -> str:
+    """sha256 of a curve's data (alpha and p as little-endian float64, concatenated)."""
+    a = np.ascontiguousarray(np.asarray(alpha, dtype="<f8"))
+    q = np.ascontiguousarray(np.asarray(p, dtype="<f8"))
+    return hashlib.sha256(a.tobytes() + q.tobytes()).hexdigest()
+
+
+# ---------------------------------------------------------------------------------
+# data
+
+
+class RVELaw:
+    """Base of all laws: ``kind``, ``params`` (read-only float64) and ``provenance``.
+
+    Immutable after construction; subclasses validate in their constructors and in
+    ``from_params(params, provenance)`` (the route of law files).
+    """
+
+    __slots__ = ("kind", "params", "provenance")
+
+    def _set(self, kind: int, params: np.ndarray, provenance: dict | None) -> None:
+        object.__setattr__(self, "kind", int(kind))
+        object.__setattr__(self, "params", _as_params(params))
+        object.__setattr__(self, "provenance", dict(provenance or {}))
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable")
+
+    @classmethod
+    def _new(cls, kind, params, provenance):
+        obj = object.__new__(cls)
+        obj._set(kind, params, provenance)
+        return obj
+
+    # -- interface ----------------------------------------------------------------
+    @property
+    def alpha0(self) -> float:
+        """Distension of first contact; p = 0 for alpha >= alpha0."""
+        return float(self.params[2])
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        """(alpha_lo, alpha0): where the law is data; continued linearly below alpha_lo."""
+        return float(self.params[1]), float(self.params[2])
+
+    @property
+    def kind_name(self) -> str:
+        return KIND_NAMES[self.kind]
+
+    def pressure(self, alpha):
+        """p(alpha) [Pa]."""
+        return _apply(_learned_pressure_array, self.kind, self.params, alpha)
+
+    def dpdalpha(self, alpha):
+        """dp/dalpha [Pa] (<= 0)."""
+        return _apply(_learned_dpdalpha_array, self.kind, self.params, alpha)
+
+    def alpha_of(self, p):
+        """Inverse alpha(p): alpha0 for p <= 0, 1 above the pressure at alpha = 1."""
+        return _apply(_learned_alpha_array, self.kind, self.params, p)
+
+    def rescaled(self, alpha0_new: float) -> RVELaw:
+        """The law mapped onto [1, alpha0_new] by the affine map of (alpha - 1).
+
+        ``alpha' = 1 + (alpha - 1) r``, ``r = (alpha0_new - 1)/(alpha0 - 1)``,
+        ``p'(alpha') = p(alpha)``: full compaction stays at alpha = 1, first contact
+        moves to alpha0_new (docs/model/laws.md, "Applying a BCC law to 70% TMD").
+        """
+        raise NotImplementedError
+
+    # -- files --------------------------------------------------------------------
+    def to_json(self) -> str:
+        """The law file text (JSON); exact round trip through :func:`law_from_json`."""
+        doc = {
+            "format": LAW_FILE_FORMAT,
+            "version": LAW_FILE_VERSION,
+            "class": type(self).__name__,
+            "kind": int(self.kind),
+            "kind_name": self.kind_name,
+            "alpha0": self.alpha0,
+            "domain": list(self.domain),
+            "params": [float(x) for x in self.params],
+            "provenance": self.provenance,
+        }
+        doc.update(self._extra_json())
+        return json.dumps(doc, indent=1, allow_nan=False)
+
+    def _extra_json(self) -> dict:
+        return {}
+
+    @classmethod
+    def from_json(cls, text: str) -> RVELaw:
+        return law_from_json(text)
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        path.write_text(self.to_json() + "\n")
+        return path
+
+    @classmethod
+    def load(cls, path) -> RVELaw:
+        return law_from_json(Path(path).read_text())
+
+    def __repr__(self) -> str:
+        lo, hi = self.domain
+        return f"{type(self).__name__}(kind={self.kind_name}, domain=[{lo:.6g}, {hi:.6g}])"
+
+
+def _validate_learned(name: str, kind: int, params: np.ndarray, nodes=None) -> None:
+    """Refuse a learned law that is not finite, monotone and zero at alpha0."""
+    if not np.all(np.isfinite(params)):
+        i = int(np.flatnonzero(~np.isfinite(params))[0])
+        raise ValueError(f"{name}: params[{i}] = {params[i]!r} is not finite")
+    a_lo, a0, e = float(params[1]), float(params[2]), float(params[3])
+    _check_alpha0(a0)
+    if not (1.0 <= a_lo < a0):
+        raise ValueError(f"{name}: domain lower end alpha_lo = {a_lo!r} is out of range; "
+                         f"allowed 1 <= alpha_lo < alpha0 = {a0!r}")
+    if not (e >= 1.0):
+        raise ValueError(f"{name}: exponent e = {e!r} is out of range; allowed >= 1")
+    grid = np.linspace(a_lo, a0, VALIDATION_POINTS)
+    if nodes is not None:
+        grid = np.unique(np.concatenate([grid, nodes]))
+    w, dw = _learned_w_array(kind, params, grid)
+    p_unit = "Pa" if e == 1.0 else f"Pa^(1/{e:.6g})"
+    if not np.all(np.isfinite(w)) or not np.all(np.isfinite(dw)):
+        i = int(np.flatnonzero(~(np.isfinite(w) & np.isfinite(dw)))[0])
+        raise ValueError(f"{name}: law is not finite at alpha = {grid[i]:.6g} "
+                         f"(w = {w[i]!r}, dw/dalpha = {dw[i]!r})")
+    scale = float(np.max(np.abs(w)))
+    if scale == 0.0:
+        raise ValueError(f"{name}: law is zero everywhere on [{a_lo:.6g}, {a0:.6g}]")
+    tol = 1e-9 * scale
+    w_a0 = float(w[-1])
+    if abs(w_a0) > 1e-6 * scale:
+        p_a0 = np.sign(w_a0) * abs(w_a0) ** e
+        raise ValueError(f"{name}: p(alpha0) = {p_a0:.6g} Pa at alpha0 = {a0:.6g} is not 0 "
+                         f"(max pressure {scale ** e:.6g} Pa); a law must vanish at "
+                         f"first contact")
+    neg = np.flatnonzero(w < -tol)
+    if neg.size:
+        i = int(neg[0])
+        raise ValueError(f"{name}: negative pressure for alpha >= {grid[i]:.6g}: "
+                         f"w = {w[i]:.6g} {p_unit} there, p(alpha0 = {a0:.6g}) = "
+                         f"{np.sign(w_a0) * abs(w_a0) ** e:.6g} Pa "
+                         f"(p(alpha_lo = {a_lo:.6g}) = {np.sign(w[0]) * abs(w[0]) ** e:.6g} Pa)")
+    dscale = tol / (a0 - a_lo)
+    rising = np.flatnonzero(dw > dscale)
+    if rising.size:
+        i = int(rising[0])
+        raise ValueError(f"{name}: not monotone: dp/dalpha > 0 at alpha = {grid[i]:.6g} "
+                         f"(dw/dalpha = {dw[i]:.6g} {p_unit}); pressure must rise as "
+                         f"alpha falls")
+
+
+class CarrollHolt(RVELaw):
+    """Carroll-Holt static pore collapse (paper Eqs. 23-27) through ``macro.crush``.
+
+    ``variant="simple"``: Eqs. 26-27 (alpha = alpha0 below p_crit, the plastic branch
+    above); ``"full"``: the three branches of Eqs. 23-25.  params [mu_s Pa, Y Pa, alpha0].
+    """
+
+    __slots__ = ()
+
+    def __init__(self, mu_s: float, Y: float, alpha0: float, variant: str = "simple",
+                 provenance: dict | None = None):
+        _check_positive("mu_s", mu_s, " Pa")
+        _check_positive("Y", Y, " Pa")
+        _check_alpha0(alpha0)
+        if variant not in ("simple", "full"):
+            raise ValueError(f"variant = {variant!r} is out of range; allowed 'simple', 'full'")
+        kind = KIND_CH_SIMPLE if variant == "simple" else KIND_CH_FULL
+        prov = {"law": "carroll_holt", "variant": variant, "mu_s_Pa": float(mu_s),
+                "Y_Pa": float(Y), "alpha0": float(alpha0)}
+        prov.update(provenance or {})
+        self._set(kind, [mu_s, Y, alpha0], prov)
+
+    @classmethod
+    def for_material(cls, material, variant: str = "simple") -> CarrollHolt:
+        """From a specimen material: attributes or keys mu_s (or shear modulus derived
+        from E and nu), Y (matrix yield) and alpha0 (or TMD fraction)."""
+
+        def get(*names):
+            for n in names:
+                if isinstance(material, dict) and n in material:
+                    return float(material[n])
+                if hasattr(material, n):
+                    return float(getattr(material, n))
+            return None
+
+        mu = get("mu_s", "shear_modulus", "G")
+        if mu is None:
+            E, nu = get("E", "E_s", "youngs_modulus"), get("nu", "nu_s", "poisson_ratio")
+            if E is None or nu is None:
+                raise ValueError("material: needs mu_s, or E and nu, for Carroll-Holt")
+            mu = E / (2.0 * (1.0 + nu))
+        Y = get("Y", "yield_stress", "Y_s")
+        if Y is None:
+            raise ValueError("material: needs the matrix yield Y for Carroll-Holt")
+        a0 = get("alpha0")
+        if a0 is None:
+            tmd = get("tmd", "rho00", "tmd_fraction")
+            if tmd is None:
+                raise ValueError("material: needs alpha0 or the TMD fraction for Carroll-Holt")
+            a0 = 1.0 / tmd
+        return cls(mu, Y, a0, variant)
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return 1.0, float(self.params[2])
+
+    @property
+    def variant(self) -> str:
+        return "simple" if self.kind == KIND_CH_SIMPLE else "full"
+
+    def _crush(self):
+        from macro import crush
+
+        return crush
+
+    def _loop(self, fn, x):
+        arr = np.asarray(x, dtype=np.float64)
+        flat = arr.ravel()
+        out = np.array([fn(self.kind, self.params, float(v)) for v in flat])
+        return float(out[0]) if arr.ndim == 0 else out.reshape(arr.shape)
+
+    def pressure(self, alpha):
+        return self._loop(self._crush().crush_pressure, alpha)
+
+    def dpdalpha(self, alpha):
+        return self._loop(self._crush().crush_dpdalpha, alpha)
+
+    def alpha_of(self, p):
+        return self._loop(self._crush().crush_alpha, p)
+
+    def rescaled(self, alpha0_new: float) -> CarrollHolt:
+        """Carroll-Holt at a new alpha0 (its own physics parameter, not an affine map)."""
+        return CarrollHolt(self.params[0], self.params[1], alpha0_new, self.variant,
+                           dict(self.provenance, rescaled_from_alpha0=self.alpha0))
+
+    def _extra_json(self) -> dict:
+        return {"variant": self.variant}
+
+
+def _pchip_slopes(x, y):
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(x, y).derivative()(x)
+
+
+class TabulatedLaw(RVELaw):
+    """Monotone PCHIP table of w = p**(1/e) (kind 2; layout in macro/crush_learned.py)."""
+
+    __slots__ = ()
+
+    def __init__(self, alpha, p, e: float = 1.0, provenance: dict | None = None):
+        """Table through (alpha_i, p_i) [Pa]; the largest alpha is alpha0 (p must be 0)."""
+        alpha = np.asarray(alpha, dtype=np.float64).ravel()
+        p = np.asarray(p, dtype=np.float64).ravel()
+        if alpha.shape != p.shape or alpha.size < 2:
+            raise ValueError(f"alpha and p: need equal sizes >= 2; got {alpha.size}, {p.size}")
+        for name, arr in (("alpha", alpha), ("p", p)):
+            if not np.all(np.isfinite(arr)):
+                i = int(np.flatnonzero(~np.isfinite(arr))[0])
+                raise ValueError(f"{name}[{i}] = {arr[i]!r} is not finite")
+        order = np.argsort(alpha)
+        alpha, p = alpha[order], p[order]
+        if np.any(np.diff(alpha) <= 0.0):
+            i = int(np.flatnonzero(np.diff(alpha) <= 0.0)[0])
+            raise ValueError(f"alpha = {alpha[i]!r} appears twice; table nodes must differ")
+        if np.any(p < 0.0):
+            i = int(np.flatnonzero(p < 0.0)[0])
+            raise ValueError(f"TabulatedLaw: negative pressure p = {p[i]:.6g} Pa at alpha = "
+                             f"{alpha[i]:.6g}")
+        rising = np.flatnonzero(np.diff(p) > 0.0)
+        if rising.size:
+            i = int(rising[0])
+            raise ValueError(f"TabulatedLaw: not monotone: p rises from {p[i]:.6g} Pa at "
+                             f"alpha = {alpha[i]:.6g} to {p[i + 1]:.6g} Pa at alpha = "
+                             f"{alpha[i + 1]:.6g}")
+        if p[-1] != 0.0:
+            raise ValueError(f"TabulatedLaw: p(alpha0) = {p[-1]:.6g} Pa at alpha0 = "
+                             f"{alpha[-1]:.6g} is not 0; end the table at first contact")
+        if not (e >= 1.0 and np.isfinite(e)):
+            raise ValueError(f"e = {e!r} is out of range; allowed >= 1")
+        w = p ** (1.0 / e)
+        s = _pchip_slopes(alpha, w)
+        s = np.minimum(s, 0.0)  # PCHIP of non-increasing data: slopes are <= 0 already
+        n = alpha.size
+        params = _as_params(np.concatenate([[n, alpha[0], alpha[-1], e], alpha, w, s]))
+        _validate_learned("TabulatedLaw", KIND_TABLE, params, alpha)
+        self._set(KIND_TABLE, params, provenance)
+
+    @classmethod
+    def from_params(cls, params, provenance: dict | None = None) -> TabulatedLaw:
+        params = _as_params(params)
+        n = int(round(params[0])) if params.size else 0
+        if params.size != HEADER + 3 * n or n < 2:
+            raise ValueError(f"TabulatedLaw: params has {params.size} entries; expected "
+                             f"{HEADER} + 3 n with n >= 2 (n = {n})")
+        nodes = params[HEADER:HEADER + n]
+        if np.any(np.diff(nodes) <= 0.0):
+            raise ValueError("TabulatedLaw: nodes must increase")
+        if nodes[0] != params[1] or nodes[-1] != params[2]:
+            raise ValueError("TabulatedLaw: first/last node must equal alpha_lo/alpha0")
+        _validate_learned("TabulatedLaw", KIND_TABLE, params, nodes)
+        return cls._new(KIND_TABLE, params, provenance)
+
+    @property
+    def nodes(self) -> np.ndarray:
+        n = int(round(self.params[0]))
+        return self.params[HEADER:HEADER + n]
+
+    def rescaled(self, alpha0_new: float) -> TabulatedLaw:
+        _check_alpha0(alpha0_new)
+        r = (alpha0_new - 1.0) / (self.alpha0 - 1.0)
+        n = int(round(self.params[0]))
+        new = self.params.copy()
+        x = 1.0 + (self.params[HEADER:HEADER + n] - 1.0) * r
+        x[-1] = alpha0_new
+        new[HEADER:HEADER + n] = x
+        new[1], new[2] = x[0], x[-1]
+        new[HEADER + 2 * n:] = self.params[HEADER + 2 * n:] / r
+        return TabulatedLaw.from_params(new, _rescaled_provenance(self, alpha0_new))
+
+
+class ChebyshevLaw(RVELaw):
+    """w = p**(1/e) = sum_k c_k T_k(t) on [alpha_lo, alpha0] (kind 3)."""
+
+    __slots__ = ()
+
+    def __init__(self, coefficients, alpha_lo: float, alpha0: float, e: float = 1.0,
+                 provenance: dict | None = None):
+        c = np.asarray(coefficients, dtype=np.float64).ravel()
+        if c.size < 1:
+            raise ValueError("ChebyshevLaw: needs at least one coefficient")
+        params = _as_params(np.concatenate([[c.size, alpha_lo, alpha0, e], c]))
+        _validate_learned("ChebyshevLaw", KIND_CHEBYSHEV, params)
+        self._set(KIND_CHEBYSHEV, params, provenance)
+
+    @classmethod
+    def from_params(cls, params, provenance: dict | None = None) -> ChebyshevLaw:
+        params = _as_params(params)
+        n = int(round(params[0])) if params.size else 0
+        if params.size != HEADER + n or n < 1:
+            raise ValueError(f"ChebyshevLaw: params has {params.size} entries; expected "
+                             f"{HEADER} + n with n >= 1 (n = {n})")
+        _validate_learned("ChebyshevLaw", KIND_CHEBYSHEV, params)
+        return cls._new(KIND_CHEBYSHEV, params, provenance)
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        return self.params[HEADER:]
+
+    def rescaled(self, alpha0_new: float) -> ChebyshevLaw:
+        _check_alpha0(alpha0_new)
+        r = (alpha0_new - 1.0) / (self.alpha0 - 1.0)
+        new = self.params.copy()
+        new[1] = 1.0 + (self.params[1] - 1.0) * r
+        new[2] = alpha0_new
+        return ChebyshevLaw.from_params(new, _rescaled_provenance(self, alpha0_new))
+
+
+class PolynomialLaw(RVELaw):
+    """Monomial p = sum_i c_i alpha**i [Pa] of paper Eq. 64 (kind 4), for given coefficients."""
+
+    __slots__ = ()
+
+    def __init__(self, coefficients_Pa, alpha0: float, alpha_lo: float = 1.0,
+                 provenance: dict | None = None):
+        c = np.asarray(coefficients_Pa, dtype=np.float64).ravel()
+        if c.size < 1:
+            raise ValueError("PolynomialLaw: needs at least one coefficient")
+        params = _as_params(np.concatenate([[c.size, alpha_lo, alpha0, 1.0], c]))
+        _validate_learned("PolynomialLaw", KIND_POLYNOMIAL, params)
+        self._set(KIND_POLYNOMIAL, params, provenance)
+
+    @classmethod
+    def from_params(cls, params, provenance: dict | None = None) -> PolynomialLaw:
+        params = _as_params(params)
+        n = int(round(params[0])) if params.size else 0
+        if params.size != HEADER + n or n < 1:
+            raise ValueError(f"PolynomialLaw: params has {params.size} entries; expected "
+                             f"{HEADER} + n with n >= 1 (n = {n})")
+        if params[3] != 1.0:
+            raise ValueError(f"PolynomialLaw: e = {params[3]!r} is out of range; allowed 1")
+        _validate_learned("PolynomialLaw", KIND_POLYNOMIAL, params)
+        return cls._new(KIND_POLYNOMIAL, params, provenance)
+
+    @classmethod
+    def from_paper_table2(cls, unit_Pa: float = 1e6, alpha0: float = ALPHA0_BCC) -> PolynomialLaw:
+        """Paper Table 2 (Eq. 64) as printed; refused: see docs/model/laws.md.
+
+        The printed coefficients give p(1) = sum c_i = 1.3e9 MPa, cross zero at
+        alpha = 1.2887 and are negative up to alpha0 = 1.4702 (p = -7.8e8 MPa there),
+        whatever the unit; the construction raises ``ValueError`` with those numbers.
+        """
+        c = np.array(PAPER_TABLE2_MPA) * unit_Pa
+        poly = np.polynomial.Polynomial(c)
+        roots = poly.roots()
+        real = np.sort(roots[(abs(roots.imag) < 1e-9) & (roots.real > 1.0)].real)
+        try:
+            return cls(c, alpha0, provenance={"source": "paper Table 2", "unit_Pa": unit_Pa})
+        except ValueError as exc:
+            zero = f"p = 0 at alpha = {real[0]:.4f}, " if real.size else ""
+            raise ValueError(
+                f"paper Table 2 as printed is not a valid RVE law: p(1) = {poly(1.0):.4g} Pa, "
+                f"{zero}p(alpha0 = {alpha0:.4f}) = {poly(alpha0):.4g} Pa (negative pressures "
+                f"between); the printed 3-4 significant digits of coefficients of size 1e12 "
+                f"cancel to 1e9. Detail: {exc}") from None
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        return self.params[HEADER:]
+
+    def rescaled(self, alpha0_new: float) -> PolynomialLaw:
+        _check_alpha0(alpha0_new)
+        r = (alpha0_new - 1.0) / (self.alpha0 - 1.0)
+        P = np.polynomial.Polynomial(self.coefficients)
+        composed = P(np.polynomial.Polynomial([1.0 - 1.0 / r, 1.0 / r]))
+        lo = 1.0 + (self.params[1] - 1.0) * r
+        c = np.zeros(self.coefficients.size)
+        c[:composed.coef.size] = composed.coef
+        return PolynomialLaw.from_params(np.concatenate([[c.size, lo, alpha0_new, 1.0], c]),
+                                         _rescaled_provenance(self, alpha0_new))
+
+
+def _rescaled_provenance(law: RVELaw, alpha0_new: float) -> dict:
+    prov = dict(law.provenance)
+    prov["rescaled"] = {"from_alpha0": law.alpha0, "to_alpha0": float(alpha0_new),
+                        "map": "alpha' = 1 + (alpha - 1) (alpha0' - 1)/(alpha0 - 1)"}
+    return prov
+
+
+_CLASSES = {c.__name__: c for c in (CarrollHolt, TabulatedLaw, ChebyshevLaw, PolynomialLaw)}
+_BY_KIND = {KIND_TABLE: TabulatedLaw, KIND_CHEBYSHEV: ChebyshevLaw,
+            KIND_POLYNOMIAL: PolynomialLaw}
+
+
+def law_from_json(text: str) -> RVELaw:
+    """A law from law-file text; refuses unknown formats and invalid laws."""
+    doc = json.loads(text)
+    if doc.get("format") != LAW_FILE_FORMAT:
+        raise ValueError(f"format = {doc.get('format')!r} is not a law file; "
+                         f"expected {LAW_FILE_FORMAT!r}")
+    kind = int(doc["kind"])
+    params = np.array(doc["params"], dtype=np.float64)
+    prov = doc.get("provenance", {})
+    if kind in (KIND_CH_SIMPLE, KIND_CH_FULL):
+        variant = "simple" if kind == KIND_CH_SIMPLE else "full"
+        law = CarrollHolt(params[0], params[1], params[2], variant)
+        object.__setattr__(law, "provenance", dict(prov))
+        return law
+    if kind not in _BY_KIND:
+        raise ValueError(f"kind = {kind} is out of range; allowed {sorted(KIND_NAMES)}")
+    return _BY_KIND[kind].from_params(params, prov)
+
+
+def load_law(path_or_name) -> RVELaw:
+    """A law from a law file path, or a built-in name: ``"paper_table2"`` (refused,
+    see :meth:`PolynomialLaw.from_paper_table2`)."""
+    if isinstance(path_or_name, str) and path_or_name in ("paper_table2", "bcc_table2"):
+        return PolynomialLaw.from_paper_table2()
+    path = Path(path_or_name)
+    if not path.exists():
+        raise FileNotFoundError(f"law file {path} does not exist (built-in names: "
+                                f"'paper_table2')")
+    return RVELaw.load(path)
