@@ -50,7 +50,9 @@ def test_stress_derives_from_hencky_energy():
             Fp, Fm = F.copy(), F.copy()
             Fp[i] += h
             Fm[i] -= h
-            dW = (hencky_energy_density(lam, mu, *Fp) - hencky_energy_density(lam, mu, *Fm)) / (2 * h)
+            dW = (hencky_energy_density(lam, mu, *Fp) - hencky_energy_density(lam, mu, *Fm)) / (
+                2 * h
+            )
             assert dW == pytest.approx(P[i], rel=1e-7, abs=1e-9 * lam)
 
 
@@ -65,7 +67,9 @@ def test_uniaxial_strain_wave_speed_from_tangent():
     c = elastic_wave_speed(lam, mu, RHO_PROJ)
     assert c_fd == pytest.approx(c, rel=1e-8)
     # the same modulus written with E and nu: E (1 - nu) / ((1 + nu)(1 - 2 nu))
-    assert c == pytest.approx(math.sqrt(E_PROJ * (1 - NU_PROJ) / ((1 + NU_PROJ) * (1 - 2 * NU_PROJ)) / RHO_PROJ))
+    assert c == pytest.approx(
+        math.sqrt(E_PROJ * (1 - NU_PROJ) / ((1 + NU_PROJ) * (1 - 2 * NU_PROJ)) / RHO_PROJ)
+    )
 
 
 def test_reference_twin_agrees():

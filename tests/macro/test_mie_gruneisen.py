@@ -54,7 +54,9 @@ def test_single_step_shock_satisfies_jump_conditions(params, J):
     assert st[MG_P] == pytest.approx(p, rel=1e-12)
     # the shock speed recovered from p and v alone: Us = v0 sqrt(p / (v0 - v))
     v0, v = 1 / RHO0, J / RHO0
-    assert v0 * math.sqrt(p / (v0 - v)) == pytest.approx(C0 + S * math.sqrt(p * (v0 - v)), rel=1e-12)
+    assert v0 * math.sqrt(p / (v0 - v)) == pytest.approx(
+        C0 + S * math.sqrt(p * (v0 - v)), rel=1e-12
+    )
     assert math.isfinite(c) and c > C0
 
 
