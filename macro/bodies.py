@@ -109,3 +109,36 @@ def elastic_body(name, x_start, length, elements, rho0, E, nu, **kw) -> Body:
                 params=np.array([lam, mu], dtype=np.float64),
                 state0=np.zeros((X.size - 1, 1)),
                 wave_speed0=elastic_wave_speed(lam, mu, rho0), **kw)
+
+
+def mie_gruneisen_body(name, x_start, length, elements, material, **kw) -> Body:
+    """A Mie-Gruneisen body with an elastic deviator (the plunger) from a
+    ``macro.materials.MieGruneisenMaterial``; state row per ``macro.eos.mie_gruneisen``."""
+    from macro.eos.mie_gruneisen import mie_gruneisen_initial_state, mie_gruneisen_params
+
+    params = mie_gruneisen_params(material.rho, material.c0, material.s, material.Gamma0,
+                                  material.mu)
+    X = uniform_nodes(x_start, length, elements)
+    state0 = np.tile(mie_gruneisen_initial_state(), (X.size - 1, 1))
+    return Body(name=name, X=X, rho0=float(material.rho), kind=MAT_MIE_GRUNEISEN,
+                params=params, state0=state0, wave_speed0=material.c_longitudinal, **kw)
+
+
+def material_body(name, x_start, length, elements, material, **kw) -> Body:
+    """A body of a built-in material: elastic, Mie-Gruneisen or porous specimen.
+
+    Porous materials take ``law`` = (kind, params) and ``heating`` keywords, passed on
+    to ``macro.specimen.specimen_body``.
+    """
+    from macro.materials import ElasticMaterial, MieGruneisenMaterial, PorousMaterial
+
+    if isinstance(material, MieGruneisenMaterial):
+        return mie_gruneisen_body(name, x_start, length, elements, material, **kw)
+    if isinstance(material, ElasticMaterial):
+        return elastic_body(name, x_start, length, elements, material.rho, material.E,
+                            material.nu, **kw)
+    if isinstance(material, PorousMaterial):
+        from macro.specimen import specimen_body
+
+        return specimen_body(name, x_start, length, elements, material, **kw)
+    raise ValueError(f"body '{name}': material {material!r} is not a known material type")

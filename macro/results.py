@@ -1,0 +1,165 @@
+"""HDF5 result files of impact runs: incremental writer and reader (docs/results.md).
+
+Root attributes: ``scene`` (TOML text), ``version``, ``law`` (JSON), ``status``
+("running" | "complete" | "failed: ..." | "interrupted at t = ... s").
+Datasets (float64, SI; frames along axis 0, resizable, flushed every frame):
+``time`` [s]; ``bodies/<name>/X`` [m] (nodes); ``bodies/<name>/x`` [m], ``v`` [m/s]
+(frames x nodes); ``bodies/<name>/<field>`` (frames x elements) for the recorded
+fields; ``energy/kinetic|internal|contact|total`` [J/m2], ``momentum`` [kg/(m s)] per
+unit area; ``contacts/<a>__<b>/force`` [N].
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
+
+import h5py
+import numpy as np
+
+ENERGY_KEYS = ("kinetic", "internal", "contact", "total")
+
+
+def package_version() -> str:
+    try:
+        return version("micro-rve")
+    except PackageNotFoundError:  # pragma: no cover
+        return "unknown"
+
+
+class ResultsWriter:
+    """Writes one frame per call of ``write_frame(sim)``; ``complete()`` / ``fail(msg)``."""
+
+    def __init__(self, path, sim, scene_text: str = "", law: dict | None = None):
+        self.path = str(path)
+        self.file = h5py.File(self.path, "w")
+        f = self.file
+        f.attrs["scene"] = scene_text
+        f.attrs["version"] = package_version()
+        f.attrs["law"] = json.dumps(law or {})
+        f.attrs["status"] = "running"
+        self._ds = {}
+
+        def make(name, width):
+            shape = (0,) if width is None else (0, width)
+            maxshape = (None,) if width is None else (None, width)
+            self._ds[name] = f.create_dataset(name, shape=shape, maxshape=maxshape,
+                                              dtype="f8", chunks=True)
+
+        make("time", None)
+        for b in sim.bodies:
+            g = f"bodies/{b.name}"
+            f.create_dataset(f"{g}/X", data=b.X.astype(np.float64))
+            make(f"{g}/x", b.X.size)
+            make(f"{g}/v", b.X.size)
+            for name in b.record:
+                make(f"{g}/{name}", b.elements)
+        for key in ENERGY_KEYS:
+            make(f"energy/{key}", None)
+        make("momentum", None)
+        for c in sim.contacts:
+            make(f"contacts/{c.key}/force", None)
+        self.frames = 0
+
+    def _append(self, name, value):
+        ds = self._ds[name]
+        ds.resize(self.frames + 1, axis=0)
+        ds[self.frames] = value
+
+    def write_frame(self, sim):
+        """Append the current state of ``sim`` (a macro.solver.Simulation) and flush."""
+        self._append("time", sim.t)
+        for k, b in enumerate(sim.bodies):
+            g = f"bodies/{b.name}"
+            self._append(f"{g}/x", sim.x[sim.body_nodes(k)])
+            self._append(f"{g}/v", sim.v[sim.body_nodes(k)])
+            for name in b.record:
+                self._append(f"{g}/{name}", sim.field(k, name))
+        en = sim.energies()
+        for key in ENERGY_KEYS:
+            self._append(f"energy/{key}", en[key])
+        self._append("momentum", en["momentum"])
+        for j, c in enumerate(sim.contacts):
+            self._append(f"contacts/{c.key}/force", sim.contact_f[j])
+        self.frames += 1
+        self.file.attrs["status"] = "running"
+        self.file.flush()
+
+    def _close(self, status):
+        if self.file.id.valid:
+            self.file.attrs["status"] = status
+            self.file.flush()
+            self.file.close()
+
+    def complete(self):
+        self._close("complete")
+
+    def fail(self, message: str):
+        self._close(message)
+
+    def close(self):
+        if self.file.id.valid:
+            self.file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is not None and self.file.id.valid:
+            status = (f"interrupted: {exc_type.__name__}" if exc_type is KeyboardInterrupt
+                      else f"failed: {exc}")
+            self._close(status)
+        self.close()
+        return False
+
+
+@dataclass(frozen=True)
+class BodyResults:
+    """One body's history: X [m] (nodes), x [m] and v [m/s] (frames x nodes), fields."""
+
+    name: str
+    X: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    fields: dict
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """u = x - X [m] (frames x nodes)."""
+        return self.x - self.X[None, :]
+
+
+@dataclass(frozen=True)
+class Results:
+    """Everything in one result file (arrays in SI units)."""
+
+    time: np.ndarray
+    bodies: dict
+    energy: dict
+    momentum: np.ndarray
+    contacts: dict
+    scene: str
+    version: str
+    law: dict
+    status: str
+
+    @property
+    def complete(self) -> bool:
+        return self.status == "complete"
+
+
+def read_results(path) -> Results:
+    """Read a result file written by :class:`ResultsWriter`."""
+    with h5py.File(path, "r") as f:
+        bodies = {}
+        for name, g in f["bodies"].items():
+            fields = {k: g[k][()] for k in g if k not in ("X", "x", "v")}
+            bodies[name] = BodyResults(name=name, X=g["X"][()], x=g["x"][()], v=g["v"][()],
+                                       fields=fields)
+        energy = {k: f[f"energy/{k}"][()] for k in ENERGY_KEYS}
+        contacts = {k: f[f"contacts/{k}/force"][()] for k in f.get("contacts", {})}
+        return Results(time=f["time"][()], bodies=bodies, energy=energy,
+                       momentum=f["momentum"][()], contacts=contacts,
+                       scene=str(f.attrs["scene"]), version=str(f.attrs["version"]),
+                       law=json.loads(f.attrs["law"]), status=str(f.attrs["status"]))
