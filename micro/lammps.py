@@ -1,0 +1,381 @@
+"""Locating and loading the LAMMPS shipped by the PyPI ``lammps[mpi]`` wheels.
+
+The ``lammps`` wheel links against ``libmpi.so.12`` from the ``mpich`` wheel but does
+not find it on its own (DESIGN.md section 11). :func:`load_lammps` loads that library
+with ``RTLD_GLOBAL`` before importing :mod:`lammps`, so users need no environment
+variable. :func:`lammps_executables` finds ``lmp`` and ``mpiexec`` for multi-rank runs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import importlib.util
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+MPI_LIBRARY_NAME = "libmpi.so.12"
+
+
+def _mpi_library_candidates() -> list[str]:
+    """Possible paths of ``libmpi.so.12``, most likely first."""
+    candidates = [os.path.join(sys.prefix, "lib", MPI_LIBRARY_NAME)]
+    try:
+        import importlib.metadata as metadata
+
+        dist = metadata.distribution("mpich")
+        for f in dist.files or ():
+            if str(f).endswith(MPI_LIBRARY_NAME):
+                candidates.append(os.path.normpath(str(dist.locate_file(f))))
+    except Exception:  # mpich wheel absent or without a RECORD: try the others
+        pass
+    candidates.append(os.path.join(sys.base_prefix, "lib", MPI_LIBRARY_NAME))
+    seen: list[str] = []
+    for c in candidates:
+        if c not in seen:
+            seen.append(c)
+    return seen
+
+
+def find_mpi_library() -> str | None:
+    """Path of the ``libmpi.so.12`` shipped by the ``mpich`` wheel, or None."""
+    for path in _mpi_library_candidates():
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+def lammps_available() -> bool:
+    """True if the :mod:`lammps` Python module is installed (it may still fail to load)."""
+    return importlib.util.find_spec("lammps") is not None
+
+
+@functools.cache
+def load_lammps():
+    """Import and return the :mod:`lammps` module, loading MPI first.
+
+    Raises ImportError with a clear message if the module or ``libmpi.so.12`` is absent.
+    """
+    if not lammps_available():
+        raise ImportError(
+            "the 'lammps' Python module is not installed; install it with "
+            "pip install 'lammps[mpi]'"
+        )
+    path = find_mpi_library()
+    if path is None:
+        raise ImportError(
+            f"{MPI_LIBRARY_NAME} not found (looked in {_mpi_library_candidates()}); "
+            "install the MPI wheel with pip install 'lammps[mpi]'"
+        )
+    ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+    import lammps
+
+    return lammps
+
+
+def _find_executable(name: str) -> str:
+    """Path of an executable shipped in the environment's bin directory (or on PATH)."""
+    candidates = [os.path.join(sys.prefix, "bin", name)]
+    if name == "lmp" and lammps_available():
+        spec = importlib.util.find_spec("lammps")
+        if spec is not None and spec.origin is not None:
+            candidates.append(os.path.join(os.path.dirname(spec.origin), "lmp"))
+    for c in candidates:
+        if os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    found = shutil.which(name)
+    if found is None:
+        raise FileNotFoundError(
+            f"executable {name!r} not found in {candidates} or on PATH; "
+            "install pip install 'lammps[mpi]'"
+        )
+    return found
+
+
+def lammps_executables() -> tuple[str, str]:
+    """Paths ``(lmp, mpiexec)`` of the LAMMPS and MPICH executables of this environment."""
+    return _find_executable("lmp"), _find_executable("mpiexec")
+
+
+def lammps_version() -> str:
+    """LAMMPS version string of the loaded library, e.g. ``'22 Jul 2025 (20250722)'``."""
+    lammps = load_lammps()
+    lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        return str(lmp.version())
+    finally:
+        lmp.close()
+
+
+# ---------------------------------------------------------------------- contact laws
+def lepton_energy_expression(law, mat_i: int = 0, mat_j: int = 0) -> str:
+    """Pair energy U(r, radi, radj) [J] for ``pair_style lepton/sphere``.
+
+    All laws of :mod:`micro.contact` are F = A_ij g(delta, R*) with delta = radi + radj - r
+    and R* = radi radj / (radi + radj); the energy is U = A_ij G(delta) with G' = g:
+
+    - similarity (paper Eq. 32): g = D*^2 (delta/D*)^p, G = D*^3 (delta/D*)^(p+1)/(p+1),
+      D* = 2 R*, p = 1 + 1/(2m);
+    - Hertz: g = sqrt(R*) delta^(3/2), G = (2/5) sqrt(R*) delta^(5/2);
+    - linear: g = delta, G = delta^2 / 2.
+
+    The overlap enters as ``max(0, radi+radj-r)``, not as ``(...)*step(...)``: beyond
+    contact but inside the cutoff (polydisperse pairs) a negative base to a fractional
+    power is NaN in Lepton, and NaN * 0 is NaN. LAMMPS takes F = -dU/dr by Lepton's
+    symbolic derivative, so the force is exactly A_ij g.
+    """
+    from micro.contact import KIND_HERTZ, KIND_LINEAR, KIND_SIMILARITY
+
+    n = int(law.params[1])
+    A = float(law.params[2 + mat_i * n + mat_j])
+    delta = "max(0,radi+radj-r)"
+    Rs = "(radi*radj/(radi+radj))"
+    if law.kind == KIND_SIMILARITY:
+        p = 1.0 + 0.5 / float(law.params[0])
+        Ds = f"(2*{Rs})"
+        return f"{A!r}*{Ds}^3*({delta}/{Ds})^{p + 1.0!r}/{p + 1.0!r}"
+    if law.kind == KIND_HERTZ:
+        return f"{0.4 * A!r}*sqrt({Rs})*{delta}^2.5"
+    if law.kind == KIND_LINEAR:
+        return f"{0.5 * A!r}*{delta}^2"
+    raise ValueError(f"law kind = {law.kind} is out of range; allowed similarity, Hertz, linear")
+
+
+# ---------------------------------------------------------------------- geometry helpers
+def contact_pairs(positions: np.ndarray, radii: np.ndarray, cell: np.ndarray):
+    """Pairs (i, j) with i < j in contact (r < R_i + R_j) in the periodic cell, and overlaps [m].
+
+    Minimum-image distances through ``scipy.spatial.cKDTree(boxsize=cell)``.
+    """
+    from scipy.spatial import cKDTree
+
+    cell = np.asarray(cell, dtype=np.float64)
+    pos = np.mod(np.asarray(positions, dtype=np.float64), cell)
+    pos = np.where(pos >= cell, 0.0, pos)
+    tree = cKDTree(pos, boxsize=cell)
+    pairs = tree.query_pairs(2.0 * float(np.max(radii)), output_type="ndarray")
+    if len(pairs) == 0:
+        return np.zeros((0, 2), np.int64), np.zeros(0)
+    d = pos[pairs[:, 0]] - pos[pairs[:, 1]]
+    d -= cell * np.round(d / cell)
+    r = np.sqrt(np.sum(d * d, axis=1))
+    overlap = radii[pairs[:, 0]] + radii[pairs[:, 1]] - r
+    keep = overlap > 0.0
+    return pairs[keep].astype(np.int64), overlap[keep]
+
+
+def contact_energy(law, positions, radii, cell, material) -> float:
+    """Total stored contact energy [J] of a configuration, sum of ``law.energy`` per contact."""
+    pairs, overlap = contact_pairs(positions, radii, cell)
+    total = 0.0
+    for a in np.unique(material):
+        for b in np.unique(material):
+            sel = (material[pairs[:, 0]] == a) & (material[pairs[:, 1]] == b)
+            if np.any(sel):
+                total += float(np.sum(law.energy(overlap[sel], radii[pairs[sel, 0]],
+                                                 radii[pairs[sel, 1]], int(a), int(b))))
+    return total
+
+
+# ---------------------------------------------------------------------- driver
+PAIR_STYLES = ("lepton", "granular")
+
+
+def _box_schedule(packing, protocol) -> tuple[np.ndarray, np.ndarray, int]:
+    """Cell edge lengths (k, 3) [m], their alphas (k,) and the number of loading points.
+
+    Loading: ``protocol.alphas(alpha0)`` (alpha0 included), the targets of
+    :func:`micro.compress.compress`; unloading (if asked): alpha_min + j * d_alpha,
+    j = 1 .. 10 steps, d_alpha the loading step; the script stops at the first p <= 0.
+    Isotropic affine remap: L = L0 (alpha / alpha0)^(1/3).
+    """
+    alpha0 = packing.alpha
+    load = np.asarray(protocol.alphas(alpha0), dtype=np.float64)
+    alphas = [load]
+    if protocol.unload:
+        d_alpha = (alpha0 - protocol.alpha_min) / protocol.steps
+        alphas.append(protocol.alpha_min + d_alpha * np.arange(1, 10 * protocol.steps + 1))
+    alpha = np.concatenate(alphas)
+    lengths = packing.cell[None, :] * (alpha[:, None] / alpha0) ** (1.0 / 3.0)
+    lengths[0] = packing.cell
+    # the alpha reported is that of the cell LAMMPS is given (identical up to round-off)
+    alpha = np.prod(lengths, axis=1) / packing.solid_volume
+    return lengths, alpha, len(load)
+
+
+def _pair_commands(law, packing, pair: str) -> list[str]:
+    from micro.contact import KIND_HERTZ
+    from micro.lammps_script import granular_hertz_commands
+
+    n_types = len(packing.material_names)
+    if pair == "lepton":
+        cutoff = 2.0 * float(np.max(packing.radii))
+        cmds = [f"pair_style lepton/sphere {cutoff!r}"]
+        for i in range(n_types):
+            for j in range(i, n_types):
+                cmds.append(f'pair_coeff {i + 1} {j + 1} "{lepton_energy_expression(law, i, j)}"')
+        return cmds
+    if law.kind != KIND_HERTZ:
+        raise ValueError(f"pair = 'granular' needs a HertzLaw; got {type(law).__name__} "
+                         "(use pair = 'lepton')")
+    if n_types != 1 or len(np.atleast_1d(law.E)) != 1:
+        raise ValueError(f"pair = 'granular' supports one material; got {n_types} "
+                         "(use pair = 'lepton' for mixtures)")
+    return granular_hertz_commands(float(law.E), float(law.nu), damping=0.0)
+
+
+def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton", *,
+                    workdir: str | None = None, keep_files: bool = False,
+                    dmax_rel: float = 0.02, skin_rel: float = 0.1, max_retries: int = 20,
+                    density: float = 1000.0, damp_steps: int = 2000):
+    """Compress ``packing`` with ``law`` following ``protocol`` on LAMMPS (paper Sec. 2.3.2).
+
+    The same protocol as :func:`micro.compress.compress`: affine isotropic remaps of the
+    cell (``change_box ... remap units box``) to ``protocol.alphas(alpha0)``, a relaxation
+    at each point until max_i |f_i| <= force_tol_rel * mean contact force, then the virial
+    stress (``compute pressure NULL virial``), the energy (``pe``, J), the contacts per
+    particle (``compute contact/atom``) and the residual force; optional unloading.
+
+    ranks : 1 runs in this process (the ``lammps`` module); N > 1 runs
+            ``mpiexec -n N lmp -in script`` on this machine. Both run the same script.
+    pair  : "lepton" (``pair_style lepton/sphere``, energy expression in radi/radj, any law
+            and any number of materials; relaxed by ``minimize``) or "granular"
+            (``pair_style granular`` ``hertz/material``, HertzLaw only; it has no energy, so
+            it is relaxed by damped dynamics and the energy is summed here from the
+            relaxed positions with ``law.energy``).
+    dmax_rel : ``min_modify dmax`` as a fraction of the smallest diameter.
+    skin_rel : neighbour skin as a fraction of the mean diameter.
+    Files (data, script, results, log) live in a temporary directory (or ``workdir``),
+    deleted at the end unless ``keep_files``.
+    Returns a :class:`micro.compress.CompressionCurve` (provenance backend "lammps").
+    """
+    from micro.compress import CompressionCurve, CompressionProtocol
+    from micro.lammps_script import (
+        compression_script,
+        read_dump_positions,
+        read_results,
+        write_data_file,
+    )
+
+    if not isinstance(protocol, CompressionProtocol):
+        raise ValueError("protocol must be a CompressionProtocol")
+    if int(ranks) != ranks or ranks < 1:
+        raise ValueError(f"ranks = {ranks} is out of range; allowed integer >= 1")
+    if pair not in PAIR_STYLES:
+        raise ValueError(f"pair = {pair!r} is out of range; allowed {PAIR_STYLES}")
+    for name, v, lo, hi in (("dmax_rel", dmax_rel, 0.0, 0.5), ("skin_rel", skin_rel, 0.0, 1.0)):
+        if not (math.isfinite(v) and lo < v <= hi):
+            raise ValueError(f"{name} = {v} is out of range; allowed {lo} < {name} <= {hi}")
+    if int(max_retries) != max_retries or max_retries < 1:
+        raise ValueError(f"max_retries = {max_retries} is out of range; allowed integer >= 1")
+    ranks = int(ranks)
+    pair_cmds = _pair_commands(law, packing, pair)
+    lengths, alpha, n_load = _box_schedule(packing, protocol)
+
+    radii = packing.radii
+    d_min, d_mean, r_max = 2.0 * float(np.min(radii)), 2.0 * float(np.mean(radii)), float(np.max(radii))
+    tol = protocol.force_tol_rel
+    force_floor = tol * float(law.force(1e-9 * d_mean, 0.5 * d_mean, 0.5 * d_mean))
+    relax_kw: dict = {"relax": "minimize"}
+    if pair == "granular":
+        # damped dynamics: dt from the stiffest contact expected at alpha_min, viscous
+        # drag gamma ~ 2 sqrt(k m) (critical for one contact) on the lightest particle
+        strain = 1.0 - (protocol.alpha_min / packing.alpha) ** (1.0 / 3.0)
+        k_max = float(law.stiffness(max(strain, 1e-3) * 2.0 * r_max, r_max, r_max))
+        mass = density * 4.0 / 3.0 * math.pi * float(np.min(radii)) ** 3
+        relax_kw = {"relax": "damped", "timestep": 0.1 * math.sqrt(mass / k_max),
+                    "damp_steps": int(damp_steps), "viscous": 0.5 * math.sqrt(k_max * mass)}
+
+    own_dir = workdir is None
+    wd = tempfile.mkdtemp(prefix="micro-rve-lammps-") if own_dir else os.fspath(workdir)
+    os.makedirs(wd, exist_ok=True)
+    t0 = time.perf_counter()
+    try:
+        data, script_path = os.path.join(wd, "packing.data"), os.path.join(wd, "compress.in")
+        results, log = os.path.join(wd, "results.txt"), os.path.join(wd, "log.lammps")
+        write_data_file(data, packing.positions, radii, packing.cell, packing.material,
+                        len(packing.material_names), density)
+        dump_prefix = os.path.join(wd, "point_") if pair == "granular" else None
+        script = compression_script(
+            data_file=data, results_file=results, pair_commands=pair_cmds,
+            box_lengths=lengths, n_load=n_load, skin=skin_rel * d_mean,
+            force_tol_rel=tol, force_floor=force_floor, dmax=dmax_rel * d_min,
+            max_iter=protocol.max_iter, max_retries=max_retries, dump_prefix=dump_prefix,
+            **relax_kw)
+        with open(script_path, "w") as f:
+            f.write(script)
+        if ranks == 1:
+            lammps = load_lammps()
+            lmp = lammps.lammps(cmdargs=["-log", log, "-screen", "none", "-nocite"])
+            try:
+                version = str(lmp.version())
+                lmp.file(script_path)
+            finally:
+                lmp.close()
+        else:
+            exe, mpiexec = lammps_executables()
+            cmd = [mpiexec, "-n", str(ranks), exe, "-in", script_path, "-log", log,
+                   "-screen", "none", "-nocite"]
+            proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True)
+            if proc.returncode != 0:
+                tail = open(log).read()[-2000:] if os.path.exists(log) else proc.stderr[-2000:]
+                raise RuntimeError(f"LAMMPS ({' '.join(cmd)}) failed with code "
+                                   f"{proc.returncode}:\n{tail}")
+            version = lammps_version()
+        table = read_results(results)
+        k = table.shape[0]
+        energy = table[:, 1].copy()
+        if pair == "granular":
+            energy = np.array([contact_energy(law, read_dump_positions(f"{dump_prefix}{i}.dump",
+                                                                       packing.n),
+                                              radii, lengths[i], packing.material)
+                               for i in range(k)])
+    finally:
+        if own_dir and not keep_files:
+            shutil.rmtree(wd, ignore_errors=True)
+    wall = time.perf_counter() - t0
+
+    if not np.all(np.isfinite(table)):
+        bad = int(np.argwhere(~np.all(np.isfinite(table), axis=1))[0, 0])
+        raise FloatingPointError(f"LAMMPS returned a non-finite value at point {bad}, "
+                                 f"alpha = {alpha[bad]}")
+    pxx, pyy, pzz, pxy, pxz, pyz = (table[:, c] for c in range(3, 9))
+    # Cauchy stress sigma = -P (pressure tensor), Voigt (xx, yy, zz, yz, xz, xy)
+    stress = -np.column_stack([pxx, pyy, pzz, pyz, pxz, pxy])
+    fmax, fmean, iters = table[:, 10], table[:, 11], table[:, 12]
+    ftol = np.maximum(tol * fmean, force_floor)
+    not_conv = [{"step": i, "alpha": float(alpha[i]), "iterations": int(iters[i]),
+                 "residual_force_N": float(fmax[i])} for i in range(k) if fmax[i] > ftol[i]]
+    from micro.compress import _law_provenance
+
+    prov = {
+        "backend": "lammps",
+        "lammps_version": version,
+        "pair_style": "lepton/sphere" if pair == "lepton" else "granular hertz/material",
+        "pair_commands": pair_cmds,
+        "ranks": ranks,
+        "relaxation": (f"minimize cg, line forcezero, min_modify norm max, dmax = {dmax_rel} "
+                       "d_min" if pair == "lepton" else
+                       f"damped dynamics nve/sphere + viscous, {relax_kw}"),
+        "packing": {"n": packing.n, "alpha0": packing.alpha, "cell_m": packing.cell.tolist(),
+                    "material_names": list(packing.material_names),
+                    "mean_diameter_m": d_mean},
+        "contact": _law_provenance(law),
+        "protocol": {"alpha_min": protocol.alpha_min, "steps": protocol.steps,
+                     "unload": protocol.unload, "force_tol_rel": tol,
+                     "max_iter": protocol.max_iter},
+        "iterations": [int(v) for v in iters],
+        "not_converged": not_conv,
+        "wall_time_s": wall,
+        "sign": "pressure = -tr(sigma)/3 > 0 in compression (virial only)",
+    }
+    branch = (np.arange(k) >= n_load).astype(np.int64)
+    return CompressionCurve(alpha[:k], table[:, 2], stress, table[:, 9], fmax, energy,
+                            branch, prov)
