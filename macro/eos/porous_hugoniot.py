@@ -181,6 +181,15 @@ def loading_curve(v_s, v_s0, alpha0, Q, q, kind, params):
     return alpha * v_s, p, alpha
 
 
+def _check_crush_alpha0(alpha0, kind, params):
+    from macro.crush import crush_alpha0
+
+    a = crush_alpha0(kind, params)
+    if abs(a - alpha0) > 1e-12 * alpha0:
+        raise ValueError(f"alpha0 = {alpha0} does not match the crush curve's alpha0 = {a};"
+                         " allowed equal")
+
+
 def _us_of_vs(v_s, v_s0, alpha0, Q, q, kind, params):
     v, p, _ = loading_curve(v_s, v_s0, alpha0, Q, q, kind, params)
     return float(shock_velocity(p, v, alpha0 * v_s0)[0])
@@ -225,6 +234,10 @@ def low_pressure_fix(v_s0, alpha0, Q, q, kind, params, n_scan=400):
     if not (math.isfinite(alpha0) and alpha0 >= 1.0):
         raise ValueError(f"alpha0 = {alpha0} is out of range; allowed >= 1")
     v0 = alpha0 * v_s0
+    if alpha0 == 1.0:  # dense: U_s rises monotonically from the bulk sound speed
+        c_bulk = math.sqrt(Q * (q - 2.0) / 3.0 * v_s0)
+        return LowPressureFix(1.0, 0.0, v_s0, c_bulk, False)
+    _check_crush_alpha0(alpha0, kind, params)
     v_lim = hugoniot_vs_limit(v_s0, alpha0, q)
     lo = v_lim + 1e-6 * (v_s0 - v_lim)
     hi = v_s0 * (1.0 - 1e-7)
@@ -292,9 +305,13 @@ def hugoniot_curves(material, alpha0, fix=True, n=200, kind=None, params=None,
     if not p_max > 0:
         raise ValueError(f"p_max = {p_max} Pa is out of range; allowed > 0")
     v0 = alpha0 * v_s0
+    if not (math.isfinite(alpha0) and alpha0 >= 1.0):
+        raise ValueError(f"alpha0 = {alpha0} is out of range; allowed >= 1")
     if kind is None:
         kind = KIND_CH_SIMPLE
         params = material.crush_params(alpha0)
+    elif alpha0 != 1.0:
+        _check_crush_alpha0(alpha0, kind, params)
     v_lim = hugoniot_vs_limit(v_s0, alpha0, q)
     lo = v_lim + 1e-6 * (v_s0 - v_lim)
     # v_s where p reaches p_max (p is monotone in v_s on (v_lim, v_s0))
