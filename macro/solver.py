@@ -100,8 +100,9 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
             return 0.0
         J = f11 * f22
         rho0 = body_rho0[b]
+        # the initial pass (dt = 0) evaluates the material at rest with a nominal step
         s11, s22, s33, c = material_update(body_kind[b], body_params[b], state[e], rho0,
-                                           f11, f22, 1.0, dt)
+                                           f11, f22, 1.0, dt if dt > 0.0 else 1e-12)
         cL = c / J
         zeta = 0.0
         Cv = body_visc[b]
