@@ -125,48 +125,46 @@ def j2_flow_stress(params, eps_p):
 
 
 @njit(cache=True)
-def _residual(params, sig_tr, mu, eps_pn, dep, rate_scale):
-    """f(dep) and f'(dep) of the backward-Euler consistency condition (Eqs. 18-19)."""
+def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n):
+    """Plastic increment dep > 0 solving the backward-Euler consistency condition (Eqs. 18-19)
+
+        f = sig_tr - 3 mu dep - g(eps_pn + dep) (dep / rate_scale + 1)^(1/m) = 0,
+
+    with rate_scale = epsdot0 dt. Unknown u = log(1 + dep / rate_scale) (so the rate factor is
+    exp(u / m) and dep = rate_scale expm1(u)): f(u) is strictly decreasing, f(0) = sig_tr -
+    g_n > 0, and f <= 0 at the rate-independent perfectly plastic increment
+    (sig_tr - g_n) / (3 mu), where Newton starts; Newton steps that leave the bracket are
+    replaced by bisection. Returns NaN if not converged.
+    """
     sigma0 = params[J2_SIGMA0]
     eps0 = params[J2_EPS0]
     inv_n = 1.0 / params[J2_N]
     inv_m = 1.0 / params[J2_M]
-    h = (eps_pn + dep) / eps0 + 1.0
-    g = sigma0 * h**inv_n
-    dg = g * inv_n / (h * eps0)
-    x = dep / rate_scale + 1.0
-    r = x**inv_m
-    dr = r * inv_m / (x * rate_scale)
-    f = sig_tr - 3.0 * mu * dep - g * r
-    df = -3.0 * mu - dg * r - g * dr
-    return f, df
-
-
-@njit(cache=True)
-def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale):
-    """Root dep in (0, sig_tr / (3 mu)) of f: Newton steps kept inside a bisection bracket.
-
-    f(0) > 0 (the trial state is outside the yield surface), f(sig_tr / (3 mu)) < 0 and f
-    decreases strictly, so the root is unique. Returns NaN if not converged.
-    """
-    lo = 0.0
-    hi = sig_tr / (3.0 * mu)
-    x = 0.5 * (lo + hi)
     ftol = 1e-13 * sig_tr
+    lo = 0.0
+    hi = math.log1p((sig_tr - g_n) / (3.0 * mu * rate_scale))
+    u = hi
     for _ in range(_MAX_ITER):
-        f, df = _residual(params, sig_tr, mu, eps_pn, x, rate_scale)
+        em1 = math.expm1(u)
+        dep = rate_scale * em1
+        h = (eps_pn + dep) / eps0 + 1.0
+        g = sigma0 * h**inv_n
+        dg = g * inv_n / (h * eps0)
+        r = math.exp(u * inv_m)
+        f = sig_tr - 3.0 * mu * dep - g * r
         if abs(f) <= ftol:
-            return x
+            return dep
         if f > 0.0:
-            lo = x
+            lo = u
         else:
-            hi = x
+            hi = u
         if hi - lo <= 4e-16 * hi:
-            return 0.5 * (lo + hi)
-        xn = x - f / df
-        if not (lo < xn < hi):
-            xn = 0.5 * (lo + hi)
-        x = xn
+            return dep
+        df = -(3.0 * mu + dg * r) * rate_scale * (em1 + 1.0) - g * r * inv_m
+        un = u - f / df
+        if not (lo < un < hi):
+            un = 0.5 * (lo + hi)
+        u = un
     return math.nan
 
 
@@ -211,7 +209,7 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
         state[J2_DW_P] = 0.0
         return t1 * inv_j, t2 * inv_j, t3 * inv_j
     rate_scale = params[J2_EPSDOT0] * dt
-    dep = _solve_dep(params, sig_tr, mu, eps_pn, rate_scale)
+    dep = _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n)
     if not math.isfinite(dep):
         return nan, nan, nan
     # radial return and exponential update of F^p (Eq. 17), traceless exponent
