@@ -252,7 +252,16 @@ def _validate_learned(name: str, kind: int, params: np.ndarray, nodes=None) -> N
     scale = float(np.max(np.abs(w)))
     if scale == 0.0:
         raise ValueError(f"{name}: law is zero everywhere on [{a_lo:.6g}, {a0:.6g}]")
-    tol = 1e-9 * scale
+    # rounding noise of evaluating the representation (large for monomials, Eq. 64)
+    n = int(round(params[0]))
+    coef = np.abs(params[HEADER:HEADER + n])
+    if kind == KIND_POLYNOMIAL:
+        noise = 16.0 * np.finfo(float).eps * float(np.sum(coef * a0 ** np.arange(n)))
+    elif kind == KIND_CHEBYSHEV:
+        noise = 16.0 * np.finfo(float).eps * float(np.sum(coef))
+    else:
+        noise = 16.0 * np.finfo(float).eps * scale
+    tol = max(1e-9 * scale, noise)
     w_a0 = float(w[-1])
     if abs(w_a0) > 1e-6 * scale:
         p_a0 = np.sign(w_a0) * abs(w_a0) ** e
@@ -266,7 +275,7 @@ def _validate_learned(name: str, kind: int, params: np.ndarray, nodes=None) -> N
                          f"w = {w[i]:.6g} {p_unit} there, p(alpha0 = {a0:.6g}) = "
                          f"{np.sign(w_a0) * abs(w_a0) ** e:.6g} Pa "
                          f"(p(alpha_lo = {a_lo:.6g}) = {np.sign(w[0]) * abs(w[0]) ** e:.6g} Pa)")
-    dscale = tol / (a0 - a_lo)
+    dscale = max(1e-9 * scale, noise * n * n) / (a0 - a_lo)
     rising = np.flatnonzero(dw > dscale)
     if rising.size:
         i = int(rising[0])

@@ -1,0 +1,131 @@
+"""`rve fit`: a p(alpha) compression curve (CSV) -> an RVE law file (JSON).
+
+    rve fit curve.csv --kind table|chebyshev|polynomial [--order K] [--branch load]
+        [--alpha0 A] [--m M] --out law.json [--plot fit.png]
+
+Prints the max and RMS relative residual and the condition number; the law file
+carries the provenance: the curve's own provenance line (packing, contact law,
+backend, ...), the curve file, the sha256 of the fitted data, the fit kind, order
+and residuals.  alpha0 defaults to the packing's alpha0 in the curve provenance, else
+the first zero-pressure point; the exponent e = 1 + 1/(2m) uses m from --m or from
+the curve's contact law (Hertz: e = 3/2, linear: 1), else it is estimated.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+BRANCHES = {"load": 0, "unload": 1}
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("curve", help="compression curve CSV (micro.compress format)")
+    parser.add_argument("--kind", choices=("table", "chebyshev", "polynomial"), default="table")
+    parser.add_argument("--order", type=int, default=None,
+                        help="series degree, or number of table nodes (default: all points)")
+    parser.add_argument("--branch", choices=tuple(BRANCHES), default="load")
+    parser.add_argument("--alpha0", type=float, default=None, help="first-contact distension")
+    parser.add_argument("--m", type=float, default=None,
+                        help="similarity-law exponent m (e = 1 + 1/(2m))")
+    parser.add_argument("--out", required=True, help="law file to write (JSON)")
+    parser.add_argument("--plot", default=None, help="PNG of data, law and residuals")
+
+
+def read_curve_csv(path):
+    """(alpha, p [Pa], branch, provenance) from a curve CSV in the documented format."""
+    import json
+
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"curve file {path} does not exist")
+    prov: dict = {}
+    header = None
+    rows = []
+    for line in path.read_text().splitlines():
+        if line.startswith("#"):
+            if line.startswith("# provenance:"):
+                prov = json.loads(line.split(":", 1)[1])
+            continue
+        if not line.strip():
+            continue
+        if header is None:
+            header = [c.strip() for c in line.split(",")]
+            for need in ("alpha", "pressure_Pa", "branch"):
+                if need not in header:
+                    raise ValueError(f"{path}: header has no column {need!r}; got {header}")
+            continue
+        rows.append([float(v) for v in line.split(",")])
+    if not rows:
+        raise ValueError(f"{path}: no data rows")
+    t = np.array(rows, dtype=np.float64)
+    col = {name: i for i, name in enumerate(header)}
+    return (t[:, col["alpha"]], t[:, col["pressure_Pa"]],
+            t[:, col["branch"]].astype(np.int64), prov)
+
+
+def _find(prov, key):
+    """First value of ``key`` in a nested provenance dict (depth first)."""
+    if isinstance(prov, dict):
+        if key in prov:
+            return prov[key]
+        for v in prov.values():
+            r = _find(v, key)
+            if r is not None:
+                return r
+    return None
+
+
+def _exponent_from_provenance(prov):
+    contact = prov.get("contact") if isinstance(prov, dict) else None
+    if not isinstance(contact, dict):
+        return None, None
+    name = str(contact.get("law", "")).lower()
+    if "similarity" in name:
+        m = contact.get("m")
+        if isinstance(m, (int, float)):
+            return float(m), None
+        if isinstance(m, list) and len(set(m)) == 1:
+            return float(m[0]), None
+    if "hertz" in name:
+        return None, 1.5
+    if "linear" in name:
+        return None, 1.0
+    return None, None
+
+
+def run(args) -> int:
+    from coupling.fit import fit_law, plot_fit
+
+    alpha, p, branch, curve_prov = read_curve_csv(args.curve)
+    sel = branch == BRANCHES[args.branch]
+    if not sel.any():
+        raise ValueError(f"branch = {args.branch!r}: the curve has no such points")
+    alpha, p = alpha[sel], p[sel]
+    alpha0 = args.alpha0
+    if alpha0 is None:
+        packing = curve_prov.get("packing") if isinstance(curve_prov, dict) else None
+        if isinstance(packing, dict) and isinstance(packing.get("alpha0"), (int, float)):
+            alpha0 = float(packing["alpha0"])
+    m, e = (args.m, None) if args.m is not None else _exponent_from_provenance(curve_prov)
+    if args.kind == "polynomial":
+        e = None
+    prov = {
+        "curve": {"file": str(args.curve), "branch": args.branch, "provenance": curve_prov},
+        "packing": curve_prov.get("packing"),
+        "contact": curve_prov.get("contact"),
+        "backend": curve_prov.get("backend"),
+    }
+    law, report = fit_law(alpha, p, kind=args.kind, order=args.order, alpha0=alpha0, m=m,
+                          e=e, provenance=prov)
+    out = law.save(args.out)
+    print(f"max relative residual: {report.max_rel_residual:.6e}")
+    print(f"RMS relative residual: {report.rms_rel_residual:.6e}")
+    print(f"condition number: {report.condition_number:.6e}")
+    print(f"{report.summary()}")
+    print(f"law written to {out}")
+    if args.plot:
+        plot_fit(alpha, p, law, args.plot, report)
+        print(f"plot written to {args.plot}")
+    return 0
