@@ -80,12 +80,16 @@ def test_plastic_flow_is_isochoric_det_fp_is_one():
     assert np.prod(st[J2_FP1 : J2_FP3 + 1]) == pytest.approx(1.0, abs=1e-13)
 
 
-@pytest.mark.parametrize("dt", [1e-9, 1e-6, 1e-2])
-def test_converged_stress_sits_on_rate_dependent_yield_surface(dt):
-    """sqrt(3/2) |tau'| = g(eps_p_{n+1}) (dep / (epsdot0 dt) + 1)^(1/m) (Eqs. 18-19)."""
+@pytest.mark.parametrize("dt", [1e-12, 1e-9, 1e-6, 1e-2, 1e3])
+@pytest.mark.parametrize("overstress", [1e-9, 1e-4, 0.1, 10.0])
+def test_converged_stress_sits_on_rate_dependent_yield_surface(dt, overstress):
+    """sqrt(3/2) |tau'| = g(eps_p_{n+1}) (dep / (epsdot0 dt) + 1)^(1/m) (Eqs. 18-19), from
+    barely past yield to far past it, at time steps over fifteen decades."""
     p = paper_params()
     st = j2_initial_state(p)
-    F = np.array([0.97, 1.01, 1.0])
+    # pure shear-like F: sqrt(3/2)|tau'_tr| = 2 sqrt(3) mu a for F = diag(e^a, e^-a, 1)
+    a = SIGMA0 * (1.0 + overstress) / (2.0 * math.sqrt(3.0) * MU)
+    F = np.array([math.exp(-a), math.exp(a), 1.0])
     d = np.array(j2_update(p, st, *F, dt, MU))
     tau = d * np.prod(F)
     sig = math.sqrt(1.5 * np.dot(tau, tau))
