@@ -1,0 +1,192 @@
+"""`rve hugoniot`: Us-up and p-v curves of a porous material, dense and porous.
+
+Computes, for a porous material of the library (default ``nial_30_70``) at the given
+TMD: the dense Hugoniot (Eq. 3), the porous Hugoniot along the simplified
+Carroll-Holt loading curve without and with the low-pressure fix (Eqs. 12, 26, 30),
+the same with the full Carroll-Holt law and the fix, and alpha(p) of both
+Carroll-Holt laws (Fig. 17).  Prints a short table (or the curves as JSON with
+``--format json``) and, with ``--out DIR``, writes ``us_up.png`` (Figs. 5-6),
+``p_v.png`` and ``alpha_p.png`` (Fig. 17) and ``hugoniot.json`` into DIR.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from macro.crush import carroll_holt_alpha12, carroll_holt_p_crit, crush_alpha
+from macro.crush_kinds import KIND_CH_FULL, KIND_CH_SIMPLE
+from macro.eos.porous_hugoniot import hugoniot_curves
+from macro.materials import MATERIALS, PorousMaterial, get_material
+
+
+def add_arguments(parser):
+    parser.add_argument("--material", default="nial_30_70",
+                        help="a porous material of the library (default nial_30_70)")
+    parser.add_argument("--tmd", type=float, default=None,
+                        help="initial fraction of the theoretical maximum density, in (0, 1)"
+                             " (default: the material's, 0.70 for nial_30_70)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="write us_up.png, p_v.png, alpha_p.png and hugoniot.json here")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="stdout: a short table (text) or the curves as JSON")
+    parser.add_argument("--no-plots", action="store_true", help="do not write PNGs")
+    parser.add_argument("--points", type=int, default=200,
+                        help="points per curve (default 200)")
+    parser.add_argument("--p-max", type=float, default=10e9,
+                        help="highest Hugoniot pressure [Pa] (default 10e9)")
+
+
+def _curve_dict(c):
+    return {"v": c.v.tolist(), "v_s": c.v_s.tolist(), "p": c.p.tolist(),
+            "alpha": c.alpha.tolist(), "u_p": c.u_p.tolist(), "U_s": c.U_s.tolist()}
+
+
+def _fix_dict(fix):
+    if fix is None:
+        return None
+    return {"J_star": fix.J_star, "p_star": fix.p_star, "vs_star": fix.vs_star,
+            "U_s_star": fix.us_star, "active": fix.active}
+
+
+def compute(material, tmd, n=200, p_max=10e9):
+    """All curves of the command as a JSON-ready dict (SI units)."""
+    alpha0 = 1.0 / tmd
+    mu, Y = material.mu_s, material.Y
+    params = material.crush_params(alpha0)
+    a1, a2 = carroll_holt_alpha12(mu, Y, alpha0)  # validates alpha2 > 1
+    p_crit = carroll_holt_p_crit(Y, alpha0)
+    curves = {
+        "dense": hugoniot_curves(material, 1.0, n=n, p_max=p_max),
+        "porous": hugoniot_curves(material, alpha0, fix=False, n=n, p_max=p_max,
+                                  kind=KIND_CH_SIMPLE, params=params),
+        "porous_fix": hugoniot_curves(material, alpha0, fix=True, n=n, p_max=p_max,
+                                      kind=KIND_CH_SIMPLE, params=params),
+        "porous_full_fix": hugoniot_curves(material, alpha0, fix=True, n=n, p_max=p_max,
+                                           kind=KIND_CH_FULL, params=params),
+    }
+    for name, c in curves.items():
+        for field in ("p", "u_p", "U_s", "v"):
+            if not np.all(np.isfinite(getattr(c, field))):
+                raise FloatingPointError(f"non-finite {field} on the {name} Hugoniot")
+    p_grid = np.linspace(0.0, 4.0 * p_crit, n)
+    alpha_p = {"p": p_grid.tolist(),
+               "ch_simple": [crush_alpha(KIND_CH_SIMPLE, params, float(p)) for p in p_grid],
+               "ch_full": [crush_alpha(KIND_CH_FULL, params, float(p)) for p in p_grid]}
+    return {
+        "material": material.name, "tmd": tmd, "alpha0": alpha0,
+        "rho_s": material.rho_s, "rho0": tmd * material.rho_s, "Q": material.Q,
+        "q": material.q, "mu_s": mu, "Y": Y,
+        "p_crit": p_crit, "alpha1": a1, "alpha2": a2,
+        "c_bulk": math.sqrt(material.K0_born_meyer / material.rho_s),
+        "fix_simple": _fix_dict(curves["porous_fix"].fix),
+        "fix_full": _fix_dict(curves["porous_full_fix"].fix),
+        "curves": {k: _curve_dict(c) for k, c in curves.items()},
+        "alpha_p": alpha_p,
+        "units": {"p": "Pa", "v": "m3/kg", "u_p": "m/s", "U_s": "m/s", "rho": "kg/m3"},
+    }
+
+
+def _table(res):
+    lines = [f"material {res['material']}, TMD {res['tmd']:.3f} (alpha0 = {res['alpha0']:.4f},"
+             f" rho0 = {res['rho0']:.1f} kg/m3)",
+             f"  Born-Meyer Q = {res['Q'] / 1e9:.3f} GPa, q = {res['q']:.3f};"
+             f" bulk sound speed {res['c_bulk']:.0f} m/s",
+             f"  Carroll-Holt: mu_s = {res['mu_s'] / 1e9:.2f} GPa, Y = {res['Y'] / 1e6:.1f} MPa,"
+             f" p_crit = {res['p_crit'] / 1e6:.2f} MPa (Eq. 27),"
+             f" alpha1 = {res['alpha1']:.6f}, alpha2 = {res['alpha2']:.6f}"]
+    for label, key in (("simplified CH", "fix_simple"), ("full CH", "fix_full")):
+        f = res[key]
+        if f and f["active"]:
+            lines.append(f"  low-pressure fix ({label}): J* = {f['J_star']:.5f},"
+                         f" p* = {f['p_star'] / 1e6:.2f} MPa, U_s* = {f['U_s_star']:.1f} m/s")
+        else:
+            lines.append(f"  low-pressure fix ({label}): inactive (no interior U_s minimum)")
+    lines.append("")
+    lines.append(f"  {'curve':<16}{'p [MPa]':>10}{'v [m3/kg]':>13}{'alpha':>9}"
+                 f"{'u_p [m/s]':>11}{'U_s [m/s]':>11}")
+    for name in ("dense", "porous", "porous_fix"):
+        c = res["curves"][name]
+        n = len(c["p"])
+        for i in sorted({1, n // 8, n // 4, n // 2, n - 1}):
+            lines.append(f"  {name:<16}{c['p'][i] / 1e6:>10.1f}{c['v'][i]:>13.4e}"
+                         f"{c['alpha'][i]:>9.4f}{c['u_p'][i]:>11.1f}{c['U_s'][i]:>11.1f}")
+    return "\n".join(lines)
+
+
+def _plots(res, out):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cv = res["curves"]
+    styles = {"dense": ("k-", "dense (Eq. 3)"),
+              "porous": ("C3--", "porous, CH simplified, no fix (Fig. 5)"),
+              "porous_fix": ("C0-", "porous, CH simplified, with fix (Fig. 6)"),
+              "porous_full_fix": ("C2:", "porous, CH full, with fix")}
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k, (st, lab) in styles.items():
+        ax.plot(cv[k]["u_p"], np.asarray(cv[k]["U_s"]) / 1e3, st, label=lab)
+    ax.set_xlabel("particle velocity $u_p$ [m/s]")
+    ax.set_ylabel("shock velocity $U_s$ [km/s]")
+    ax.set_title(f"{res['material']}, {100 * res['tmd']:.0f}% TMD")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "us_up.png", dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k, (st, lab) in styles.items():
+        ax.plot(np.asarray(cv[k]["v"]) * 1e3, np.asarray(cv[k]["p"]) / 1e9, st, label=lab)
+    ax.set_xlabel("specific volume $v$ [cm$^3$/g]")
+    ax.set_ylabel("pressure $p$ [GPa]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "p_v.png", dpi=120)
+    plt.close(fig)
+
+    ap = res["alpha_p"]
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    p = np.asarray(ap["p"]) / 1e6
+    ax.plot(p, ap["ch_simple"], "C0-", label="Carroll-Holt simplified (Eq. 26)")
+    ax.plot(p, ap["ch_full"], "C1--", label="Carroll-Holt full (Eq. 23)")
+    ax.axvline(res["p_crit"] / 1e6, color="0.5", lw=0.8, label="$p_{crit}$ (Eq. 27)")
+    ax.set_xlabel("pressure $p$ [MPa]")
+    ax.set_ylabel(r"distension $\alpha$")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "alpha_p.png", dpi=120)
+    plt.close(fig)
+
+
+def run(args) -> int:
+    material = get_material(args.material)
+    if not isinstance(material, PorousMaterial):
+        porous = [k for k, m in MATERIALS.items() if isinstance(m, PorousMaterial)]
+        raise ValueError(f"material = {args.material!r} is not porous; allowed one of "
+                         f"{', '.join(porous)}")
+    tmd = material.tmd if args.tmd is None else float(args.tmd)
+    if not (math.isfinite(tmd) and 0.0 < tmd < 1.0):
+        raise ValueError(f"tmd = {tmd} is out of range; allowed > 0 and < 1")
+    if args.points < 20:
+        raise ValueError(f"points = {args.points} is out of range; allowed >= 20")
+    if not (math.isfinite(args.p_max) and args.p_max > 0):
+        raise ValueError(f"p_max = {args.p_max} Pa is out of range; allowed > 0")
+    res = compute(material, tmd, n=args.points, p_max=args.p_max)
+    if args.out is not None:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "hugoniot.json").write_text(json.dumps(res))
+        if not args.no_plots:
+            _plots(res, out)
+    if args.format == "json":
+        print(json.dumps(res))
+    else:
+        print(_table(res))
+        if args.out is not None:
+            print(f"\nwritten to {args.out}/")
+    return 0
