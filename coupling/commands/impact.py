@@ -1,0 +1,80 @@
+"""`rve impact`: run a scene (default: the paper's 130 m/s scene) -> HDF5 results, plots."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def add_arguments(parser):
+    parser.add_argument("scene", nargs="?", default=None,
+                        help="scene TOML file (default: the paper's scene, 130 m/s)")
+    parser.add_argument("--velocity", type=float, help="impact velocity of the first body [m/s]")
+    parser.add_argument("--beta-c", type=float, dest="beta_c",
+                        help="lateral relaxation beta_c of the porous bodies (Eq. 65)")
+    parser.add_argument("--elements", type=int, help="elements of the porous bodies")
+    parser.add_argument("--sigma0", type=float, help="macroscopic yield sigma_0 [Pa]")
+    parser.add_argument("--rve", help="RVE law: ch, ch_full, dense or a law file (JSON)")
+    parser.add_argument("--out", default="run.h5", help="result file (HDF5) [run.h5]")
+    parser.add_argument("--plots", default=None, help="folder for the single-run plots")
+
+
+def _law_resolver(value, material):
+    """Resolve a law file through coupling.laws (kind, params, info)."""
+    from coupling import laws
+
+    path = Path(value)
+    if not path.is_file():
+        raise FileNotFoundError(f"--rve / rve = {value!r}: not 'ch', 'ch_full', 'dense' "
+                                "nor an existing law file")
+    law = laws.load_law(path)
+    kind, params = law.kind, np.ascontiguousarray(law.params, dtype=np.float64)
+    return int(kind), params, {"file": str(path), "kind": int(kind)}
+
+
+def run(args) -> int:
+    from coupling.progress import progress
+    from macro.results import ResultsWriter, read_results
+    from macro.scene import (
+        build_simulation,
+        load_scene,
+        packaged_scene_text,
+        parse_scene,
+        with_changes,
+    )
+
+    scene = parse_scene(packaged_scene_text("paper")) if args.scene is None \
+        else load_scene(args.scene)
+    if any(v is not None for v in (args.velocity, args.beta_c, args.elements, args.sigma0,
+                                   args.rve)):
+        scene = with_changes(scene, velocity=args.velocity, beta_c=args.beta_c,
+                             elements=args.elements, sigma_0=args.sigma0, rve=args.rve)
+    sim, laws = build_simulation(scene, law_resolver=_law_resolver)
+    t_end = scene.run["t_end"]
+    wall = time.perf_counter()
+    with ResultsWriter(args.out, sim, scene_text=scene.text, law=laws) as writer:
+        with progress(total=t_end * 1e6, desc="impact", unit="us") as bar:
+            class _P:
+                def update(self, dt):
+                    bar.update(dt * 1e6)
+
+            sim.run(t_end, scene.run["output_interval"], writer=writer, progress=_P())
+    wall = time.perf_counter() - wall
+    res = read_results(args.out)
+    parts = [f"wall {wall:.2f} s", f"{sim.steps} steps"]
+    names = [b.name for b in sim.bodies]
+    if len(names) >= 2:
+        plunger = res.bodies[names[1]]
+        parts.append(f"max plunger displacement {1e3 * np.abs(plunger.displacement[-1]).max():.3f} mm")
+    for b in res.bodies.values():
+        if "porosity" in b.fields:
+            parts.append(f"mean porosity ({b.name}) {b.fields['porosity'][-1].mean():.4f}")
+    parts.append(f"-> {args.out}")
+    print("rve impact: " + ", ".join(parts))
+    if args.plots:
+        from macro.plots_impact import write_single_run_plots
+
+        write_single_run_plots(res, args.plots)
+    return 0
