@@ -72,7 +72,7 @@ def dugdale_macdonald_gamma(v_s, v_s0K, q):
 
 @njit(cache=True)
 def dugdale_macdonald_dgammadv(v_s, v_s0K, q):
-    """dgamma/dv_s [kg/m3] of Eq. 7 (the printed Eq. 58 does not agree; see docs).
+    """dgamma/dv_s [kg/m3] of Eq. 7 (the printed Eq. 58 has two typos; see docs).
 
     gamma = x N / (6 D), N = q^2 E - 6 x^-4, D = q E - 2 x^-3;
     dgamma/dx = [(N + x N') D - x N D'] / (6 D^2), N' = -q^3 E + 24 x^-5,

@@ -90,3 +90,14 @@ def test_bad_input_raises():
         bm.born_meyer_from_k0(-1.0, 4.0)
     with pytest.raises(ValueError, match="Q"):
         bm.check_born_meyer_params(V0, math.nan, 8.0)
+
+
+@pytest.mark.parametrize("v", VS)
+def test_corrected_eq58_closed_form(v):
+    """Eq. 58 with delta^(-4/3) (printed delta^(4/3)) and 36 delta (printed 36 gamma)."""
+    d = V0 / v
+    g = bm.dugdale_macdonald_gamma(v, V0, QQ)
+    ex = math.exp(QQ * (1 - d ** (-1 / 3)))
+    eq58 = -d**2 / V0 * ((36 * g - 18 - QQ**2 * d ** (-4 / 3) * (1 + 6 * g - QQ * d ** (-1 / 3))
+                          * ex) / (18 * QQ * ex - 36 * d))
+    assert bm.dugdale_macdonald_dgammadv(v, V0, QQ) == pytest.approx(eq58, rel=1e-11)
