@@ -285,6 +285,9 @@ class HugoniotCurves:
     v0: float
     fix: LowPressureFix | None
 
+    def __iter__(self):  # unpacks to (v, v_s, p, alpha, u_p, U_s)
+        return iter((self.v, self.v_s, self.p, self.alpha, self.u_p, self.U_s))
+
 
 def hugoniot_curves(material, alpha0, fix=True, n=200, kind=None, params=None,
                     p_max=None):

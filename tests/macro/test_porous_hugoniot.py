@@ -109,3 +109,11 @@ def test_bad_input():
 def test_crush_alpha0_mismatch_raises():
     with pytest.raises(ValueError, match="does not match"):
         ph.low_pressure_fix(V0S, A0, Q, QQ, KIND_CH_SIMPLE, MAT.crush_params(1.5))
+
+
+def test_curves_unpack_and_satisfy_loading_relations():
+    c = ph.hugoniot_curves(MAT, A0, fix=False, n=30)
+    v, v_s, p, alpha, u_p, U_s = c
+    np.testing.assert_allclose(v, alpha * v_s, rtol=1e-14)
+    np.testing.assert_allclose(p[1:], [ph.porous_hugoniot_pressure(x, A0 * V0S, V0S, Q, QQ)
+                                       for x in v_s[1:]], rtol=1e-12)
