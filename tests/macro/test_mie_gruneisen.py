@@ -165,3 +165,34 @@ def test_bad_params_raise(kw, field):
     args.update(kw)
     with pytest.raises(ValueError, match=field):
         mie_gruneisen_params(**args)
+
+
+def test_deviator_is_hencky_and_traceless(params):
+    st = mie_gruneisen_initial_state()
+    F = np.array([0.9, 1.0 + 0.375 * 0.1, 1.0])
+    s = np.array(mie_gruneisen_update(params, st, *F)[:3])
+    e = np.log(F)
+    J = np.prod(F)
+    assert s[0] - s[1] == pytest.approx(2 * MU * (e[0] - e[1]) / J, rel=1e-12)
+    assert s[1] - s[2] == pytest.approx(2 * MU * (e[1] - e[2]) / J, rel=1e-12)
+    assert -s.mean() == pytest.approx(st[MG_P], rel=1e-12)
+
+
+@pytest.mark.parametrize("beta_c", [0.0, 0.375])
+@pytest.mark.parametrize("D", [-0.2, -0.05, 0.0, 0.03])
+def test_wave_speed_bounds_the_longitudinal_tangent(params, beta_c, D):
+    """c^2 >= F11^2 (dP11/dF11) / rho0 (the Eulerian longitudinal speed, P11 = sigma11 F22 F33
+    per Eq. 43), by central differences from the same state: the stable time step built on
+    c never exceeds the true one."""
+    st = mie_gruneisen_initial_state()
+    for Dk in np.linspace(0.0, D, 11)[1:]:
+        mie_gruneisen_update(params, st, 1 + Dk, 1 - beta_c * Dk, 1.0)
+    F11, F22 = 1 + D, 1 - beta_c * D
+    *_, c = mie_gruneisen_update(params, st.copy(), F11, F22, 1.0)
+    h = 1e-6
+    sp = mie_gruneisen_update(params, st.copy(), F11 + h, F22, 1.0)[0]
+    sm = mie_gruneisen_update(params, st.copy(), F11 - h, F22, 1.0)[0]
+    dP = (sp - sm) * F22 / (2 * h)
+    cE2 = F11**2 * dP / RHO0
+    assert c**2 >= cE2 * (1 - 1e-6)
+    assert c**2 <= 1.2 * cE2  # and not grossly conservative
