@@ -538,7 +538,7 @@ def _check_positive(name, value, unit=""):
 
 
 def porous_eos_params(rho_s0, alpha0, Q, q, kind, law_params, nu_s, K_s=None, fix=True,
-                      J_star=None, p_star=None, mode="solve", n_table=256, rtol=1e-12,
+                      J_star=None, p_star=None, mode="solve", n_table=512, rtol=1e-12,
                       maxit=100, dense_tol=1e-9):
     """The eos_params array of :func:`porosity_update` (after validation).
 
