@@ -117,3 +117,14 @@ def test_curves_unpack_and_satisfy_loading_relations():
     np.testing.assert_allclose(v, alpha * v_s, rtol=1e-14)
     np.testing.assert_allclose(p[1:], [ph.porous_hugoniot_pressure(x, A0 * V0S, V0S, Q, QQ)
                                        for x in v_s[1:]], rtol=1e-12)
+
+
+def test_unfixed_low_pressure_limit_closed_form():
+    """Below p_crit alpha = alpha0, so U_s^2 -> alpha0 v_s0^2 (-dp/dv_s) at v_s0 (Fig. 5)."""
+    v0 = A0 * V0S
+    us0 = V0S * np.sqrt(A0 * -ph.porous_hugoniot_dpdv(V0S, v0, V0S, Q, QQ))
+    v_s = V0S * (1 - 1e-7)
+    v, p, alpha = ph.loading_curve(v_s, V0S, A0, Q, QQ, KIND_CH_SIMPLE, MAT.crush_params())
+    assert alpha[0] == A0
+    assert ph.shock_velocity(p, v, v0)[0] == pytest.approx(us0, rel=1e-5)
+    assert us0 > np.sqrt(bm.born_meyer_k0(Q, QQ) / MAT.rho_s)
