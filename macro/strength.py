@@ -148,10 +148,8 @@ def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n):
         em1 = math.expm1(u)
         dep = rate_scale * em1
         h = (eps_pn + dep) / eps0 + 1.0
-        g = sigma0 * h**inv_n
-        dg = g * inv_n / (h * eps0)
-        r = math.exp(u * inv_m)
-        f = sig_tr - 3.0 * mu * dep - g * r
+        gr = sigma0 * math.exp(inv_n * math.log(h) + inv_m * u)  # g(eps_p) exp(u / m)
+        f = sig_tr - 3.0 * mu * dep - gr
         if abs(f) <= ftol:
             return dep
         if f > 0.0:
@@ -160,7 +158,7 @@ def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n):
             hi = u
         if hi - lo <= 4e-16 * hi:
             return dep
-        df = -(3.0 * mu + dg * r) * rate_scale * (em1 + 1.0) - g * r * inv_m
+        df = -(3.0 * mu + gr * inv_n / (h * eps0)) * rate_scale * (em1 + 1.0) - gr * inv_m
         un = u - f / df
         if not (lo < un < hi):
             un = 0.5 * (lo + hi)
