@@ -74,3 +74,23 @@ def test_rve_fit_table_and_bad_input(tmp_path, capsys):
     assert rc == 2 and "order" in capsys.readouterr().err
     rc = main(["fit", str(tmp_path / "missing.csv"), "--out", str(out)])
     assert rc == 2 and "does not exist" in capsys.readouterr().err
+
+
+def test_rve_fit_reads_what_compression_curve_writes(tmp_path, capsys):
+    """The CSV of micro.compress.CompressionCurve.to_csv (the producer) fits the same way."""
+    compress = pytest.importorskip("micro.compress")
+    a = np.linspace(ALPHA0_BCC, 1.0, 30)
+    p = p_affine_bcc(a)
+    k = a.size
+    stress = np.repeat(-p[:, None], 6, axis=1) * np.array([1, 1, 1, 0, 0, 0])
+    prov = {"backend": "numba", "packing": {"alpha0": ALPHA0_BCC},
+            "contact": {"law": "SimilarityLaw", "m": M}}
+    curve = compress.CompressionCurve(a, p, stress, np.full(k, 8.0), np.zeros(k), np.zeros(k),
+                                      np.zeros(k, dtype=np.int64), prov)
+    path = tmp_path / "c.csv"
+    curve.to_csv(path)
+    out = tmp_path / "law.json"
+    assert main(["fit", str(path), "--kind", "table", "--out", str(out)]) == 0
+    law = load_law(out)
+    assert law.provenance["curve"]["provenance"]["contact"]["m"] == M
+    np.testing.assert_allclose(law.pressure(a), p, rtol=1e-12, atol=1e-6)

@@ -177,3 +177,17 @@ def test_carroll_holt_for_material():
     assert law2.params[0] == pytest.approx(40e9) and law2.variant == "full"
     doc = json.loads(law2.to_json())
     assert doc["variant"] == "full" and doc["kind_name"] == "ch_full"
+
+
+@pytest.mark.parametrize("make", ALL)
+def test_solver_dispatch_sees_the_same_law(make):
+    """macro.crush dispatch (what the solver calls) gives what the law object gives."""
+    from macro.crush import crush_alpha, crush_alpha0, crush_dpdalpha, crush_pressure
+
+    law = make()
+    assert crush_alpha0(law.kind, law.params) == law.alpha0
+    for a in np.linspace(1.01, law.alpha0, 9):
+        assert crush_pressure(law.kind, law.params, a) == law.pressure(a)
+        assert crush_dpdalpha(law.kind, law.params, a) == law.dpdalpha(a)
+        p = law.pressure(a)
+        assert crush_alpha(law.kind, law.params, p) == law.alpha_of(p)
