@@ -10,7 +10,12 @@ Per element and step (the specimen's material kernel for ``macro.solver``):
    c = sqrt((K_t + 4/3 mu) / rho), rho = rho0 / J, for the stable step.
 5. Optional heating: plastic (Eq. 53, ``plastic_heating_increment`` with the flow
    stresses g_n, g_{n+1} and the reference density because the J2 stresses are
-   Kirchhoff stresses) and shock (Eqs. 54-59, ``shock_heating_increment``).
+   Kirchhoff stresses) and shock (Eqs. 54-59, ``shock_heating_increment``), the latter
+   only in steps where pores collapse (alpha decreases) or the element is fully dense.
+   Deviation: below the crush onset Algorithm 1 (low-pressure fix, Eq. 30) keeps alpha
+   and lets v_s follow J, i.e. it compresses the solid by the whole porous strain
+   (~2 % at 90 MPa); Eq. 13's Hugoniot term (v0 - v_s) dp_H/dv_s then books hundreds of
+   kelvin for a compression that really closes pores elastically (docs/model/solver.md).
 
 The RVE law arrives as data (kind, params); "ch" and "ch_full" (Carroll-Holt with the
 material's mu_s, Y, alpha0) are resolved here, any other value by a caller-supplied
@@ -77,6 +82,7 @@ def specimen_update(params, state, F11, F22, F33, dt):
     ns = int(params[SP_J2_STATE])
     por = state[0:ns]
     j2s = state[ns:]
+    alpha_n = por[_por.ST_ALPHA]
     p, K_t = porosity_update(ep, kind, law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return nan, nan, nan, nan
@@ -98,7 +104,7 @@ def specimen_update(params, state, F11, F22, F33, dt):
         if flags & HEAT_PLASTIC:
             state[itp] += plastic_heating_increment(j2s[J2_G_N], j2s[J2_G], j2s[J2_EPS_P_RATE],
                                                     dt, rho0, params[SP_CP])
-        if flags & HEAT_SHOCK:
+        if flags & HEAT_SHOCK and (alpha < alpha_n or por[_por.ST_DENSE] != 0.0):
             state[its] += shock_heating_increment(por[_por.ST_VS], por[_por.ST_VSMIN_PREV], T_n,
                                                   ep[_por.EP_V0], ep[_por.EP_VS0], ep[_por.EP_Q],
                                                   ep[_por.EP_QEXP], params[SP_CP])
