@@ -54,6 +54,12 @@ from macro.eos.porous_hugoniot import (
 )
 from macro.moduli import porous_bulk_modulus
 
+
+def _py(f):
+    """The plain-Python function behind an njit dispatcher (itself when JIT is off)."""
+    return getattr(f, "py_func", f)
+
+
 # ---------------------------------------------------------------- eos_params layout
 EP_VS0 = 0  # solid specific volume at zero pressure, v_s0 = v_s0K [m3/kg]
 EP_ALPHA0 = 1  # initial distension alpha0 [-]
@@ -512,7 +518,7 @@ def porosity_update_reference(eos_params, kind, law_params, J, state):
     else:
         v_s = J * v0 / alpha
         phi = 1.0 - 1.0 / alpha
-        K = porous_bulk_modulus.py_func(ep[EP_KS], ep[EP_NUS], phi)
+        K = _py(porous_bulk_modulus)(ep[EP_KS], ep[EP_NUS], phi)
         p = K * (J_un / J - 1.0)
         K_t = K * J_un / J
         if J_un > J_p:

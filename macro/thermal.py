@@ -76,6 +76,11 @@ def nial_heat_capacity(mass_fraction_ni=0.3):
     return mixture_heat_capacity([mass_fraction_ni, 1.0 - mass_fraction_ni], [C_P_NI, C_P_AL])
 
 
+def _py(f):
+    """The plain-Python function behind an njit dispatcher (itself when JIT is off)."""
+    return getattr(f, "py_func", f)
+
+
 # ---------------------------------------------------------------- plastic heating
 
 
@@ -145,9 +150,9 @@ def shock_heating_increment(v_s_np1, v_s_min, T_n, v0, v_s0K, Q, q, c_v):
 
 def shock_heating_dTdv_reference(v_s, T, v0, v_s0K, Q, q, c_v):
     """Plain-Python twin of :func:`shock_heating_dTdv` (EOS functions run uncompiled)."""
-    gamma = dugdale_macdonald_gamma.py_func(v_s, v_s0K, q)
-    p = porous_hugoniot_pressure.py_func(v_s, v0, v_s0K, Q, q)
-    dpdv = porous_hugoniot_dpdv.py_func(v_s, v0, v_s0K, Q, q)
+    gamma = _py(dugdale_macdonald_gamma)(v_s, v_s0K, q)
+    p = _py(porous_hugoniot_pressure)(v_s, v0, v_s0K, Q, q)
+    dpdv = _py(porous_hugoniot_dpdv)(v_s, v0, v_s0K, Q, q)
     return -T * gamma / v_s + ((v0 - v_s) * dpdv + p) / (2.0 * c_v)
 
 
