@@ -217,8 +217,9 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
         raise ValueError(f"order = {order!r} is out of range; allowed integer >= 1")
     if kind == "polynomial":
         e = 1.0
+    sha = curve_sha256(np.asarray(alpha, dtype=np.float64).ravel(),
+                       np.asarray(p, dtype=np.float64).ravel())
     alpha, p, alpha0, e = _prepare(alpha, p, alpha0, m, e)
-    sha = curve_sha256(alpha, p)
     lo = float(alpha[0])
     constrained = False
     if kind == "table":
@@ -263,7 +264,8 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
     prov = dict(provenance or {})
     prov["fit"] = report.to_dict()
     prov.setdefault("curve", {})
-    prov["curve"] = dict(prov["curve"], sha256=sha, n_points=int(alpha.size))
+    prov["curve"] = dict(prov["curve"], sha256=sha, sha256_of="alpha and p as given, "
+                         "little-endian float64, concatenated", n_points=int(alpha.size))
     law = type(law).from_params(law.params, prov)
     return law, report
 

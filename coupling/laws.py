@@ -2,9 +2,9 @@
 
 Every law is frozen data: ``kind`` (int code of ``macro/crush_kinds.py``) and
 ``params`` (contiguous float64, what the numba kernels get), plus a ``provenance``
-dict.  All evaluation goes through the njit evaluators (``macro.crush`` for
-Carroll-Holt, ``macro.crush_learned`` for kinds 2-4), one code path for Python and
-kernels; the Python methods accept scalars or arrays.
+dict.  All evaluation goes through the solver's njit dispatch ``macro.crush.crush_*``
+(Carroll-Holt there, kinds 2-4 in ``macro.crush_learned``), one code path for Python
+and kernels; the Python methods accept scalars or arrays.
 
 Laws:
 
@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from macro.crush import crush_alpha, crush_dpdalpha, crush_pressure
 from macro.crush_kinds import (
     KIND_CH_FULL,
     KIND_CH_SIMPLE,
@@ -38,13 +39,7 @@ from macro.crush_kinds import (
     KIND_POLYNOMIAL,
     KIND_TABLE,
 )
-from macro.crush_learned import (
-    HEADER,
-    learned_alpha,
-    learned_dpdalpha,
-    learned_pressure,
-    learned_w,
-)
+from macro.crush_learned import HEADER, learned_w
 
 LAW_FILE_FORMAT = "micro-rve law"
 LAW_FILE_VERSION = 1
@@ -60,30 +55,30 @@ VALIDATION_POINTS = 2001
 
 
 # ---------------------------------------------------------------------------------
-# kernels: vectorised evaluation of the learned evaluators
+# kernels: vectorised evaluation through the solver's dispatch (macro.crush)
 
 
 @njit(cache=True)
-def _learned_pressure_array(kind, params, alpha):
+def _pressure_array(kind, params, alpha):
     out = np.empty(alpha.size)
     for i in range(alpha.size):
-        out[i] = learned_pressure(kind, params, alpha[i])
+        out[i] = crush_pressure(kind, params, alpha[i])
     return out
 
 
 @njit(cache=True)
-def _learned_dpdalpha_array(kind, params, alpha):
+def _dpdalpha_array(kind, params, alpha):
     out = np.empty(alpha.size)
     for i in range(alpha.size):
-        out[i] = learned_dpdalpha(kind, params, alpha[i])
+        out[i] = crush_dpdalpha(kind, params, alpha[i])
     return out
 
 
 @njit(cache=True)
-def _learned_alpha_array(kind, params, p):
+def _alpha_array(kind, params, p):
     out = np.empty(p.size)
     for i in range(p.size):
-        out[i] = learned_alpha(kind, params, p[i])
+        out[i] = crush_alpha(kind, params, p[i])
     return out
 
 
@@ -171,15 +166,15 @@ class RVELaw:
 
     def pressure(self, alpha):
         """p(alpha) [Pa]."""
-        return _apply(_learned_pressure_array, self.kind, self.params, alpha)
+        return _apply(_pressure_array, self.kind, self.params, alpha)
 
     def dpdalpha(self, alpha):
         """dp/dalpha [Pa] (<= 0)."""
-        return _apply(_learned_dpdalpha_array, self.kind, self.params, alpha)
+        return _apply(_dpdalpha_array, self.kind, self.params, alpha)
 
     def alpha_of(self, p):
         """Inverse alpha(p): alpha0 for p <= 0, 1 above the pressure at alpha = 1."""
-        return _apply(_learned_alpha_array, self.kind, self.params, p)
+        return _apply(_alpha_array, self.kind, self.params, p)
 
     def rescaled(self, alpha0_new: float) -> RVELaw:
         """The law mapped onto [1, alpha0_new] by the affine map of (alpha - 1).
@@ -343,26 +338,6 @@ class CarrollHolt(RVELaw):
     @property
     def variant(self) -> str:
         return "simple" if self.kind == KIND_CH_SIMPLE else "full"
-
-    def _crush(self):
-        from macro import crush
-
-        return crush
-
-    def _loop(self, fn, x):
-        arr = np.asarray(x, dtype=np.float64)
-        flat = arr.ravel()
-        out = np.array([fn(self.kind, self.params, float(v)) for v in flat])
-        return float(out[0]) if arr.ndim == 0 else out.reshape(arr.shape)
-
-    def pressure(self, alpha):
-        return self._loop(self._crush().crush_pressure, alpha)
-
-    def dpdalpha(self, alpha):
-        return self._loop(self._crush().crush_dpdalpha, alpha)
-
-    def alpha_of(self, p):
-        return self._loop(self._crush().crush_alpha, p)
 
     def rescaled(self, alpha0_new: float) -> CarrollHolt:
         """Carroll-Holt at a new alpha0 (its own physics parameter, not an affine map)."""

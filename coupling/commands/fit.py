@@ -111,8 +111,12 @@ def run(args) -> int:
     m, e = (args.m, None) if args.m is not None else _exponent_from_provenance(curve_prov)
     if args.kind == "polynomial":
         e = None
+    import hashlib
+
+    file_sha = hashlib.sha256(Path(args.curve).read_bytes()).hexdigest()
     prov = {
-        "curve": {"file": str(args.curve), "branch": args.branch, "provenance": curve_prov},
+        "curve": {"file": str(args.curve), "file_sha256": file_sha, "branch": args.branch,
+                  "provenance": curve_prov},
         "packing": curve_prov.get("packing"),
         "contact": curve_prov.get("contact"),
         "backend": curve_prov.get("backend"),
