@@ -264,3 +264,21 @@ def test_loading_without_low_pressure_fix(mode):
     for _J, p, K, s in _run(e, [1.0, 0.9999, 0.99, 0.9, 0.8, 0.7]):
         assert s[ST_STATUS] == 0 and K > 0.0
         assert p == pytest.approx(_p12(e, s[ST_VS]), rel=1e-4, abs=1e3)
+
+
+def test_learned_polynomial_law_reaches_full_compaction():
+    # a KIND_POLYNOMIAL law p = k1 (a0 - a) + k2 (a0 - a)^2 (header [n, alpha_lo, alpha0, e])
+    from macro.crush_kinds import KIND_POLYNOMIAL
+
+    k1, k2 = 1e9, 5e9
+    law = np.array([3.0, 1.0, ALPHA0, 1.0, k1 * ALPHA0 + k2 * ALPHA0**2,
+                    -k1 - 2 * k2 * ALPHA0, k2])
+    e = porous_eos_params(RHO_S0, ALPHA0, Q, QEXP, KIND_POLYNOMIAL, law, NU_S)
+    s = porosity_initial_state(e, KIND_POLYNOMIAL, law)
+    r = s.copy()
+    for J in np.linspace(1.0, 0.66, 12)[1:]:
+        p, K = porosity_update(e, KIND_POLYNOMIAL, law, J, s)
+        pr, Kr = porosity_update_reference(e, KIND_POLYNOMIAL, law, J, r)
+        assert p == pytest.approx(pr, rel=1e-9) and K == pytest.approx(Kr, rel=1e-5)
+        assert abs(s[ST_ALPHA] * s[ST_VS] - J * e[EP_V0]) <= 1e-12 * J * e[EP_V0]
+    assert s[ST_ALPHA] == 1.0 and s[ST_BRANCH] == BR_DENSE
