@@ -295,6 +295,10 @@ class CarrollHolt(RVELaw):
         _check_alpha0(alpha0)
         if variant not in ("simple", "full"):
             raise ValueError(f"variant = {variant!r} is out of range; allowed 'simple', 'full'")
+        if variant == "full":
+            from macro.crush import carroll_holt_params
+
+            carroll_holt_params(mu_s, Y, alpha0)  # needs alpha2 > 1 (Eq. 25)
         kind = KIND_CH_SIMPLE if variant == "simple" else KIND_CH_FULL
         prov = {"law": "carroll_holt", "variant": variant, "mu_s_Pa": float(mu_s),
                 "Y_Pa": float(Y), "alpha0": float(alpha0)}

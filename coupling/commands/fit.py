@@ -1,7 +1,7 @@
 """`rve fit`: a p(alpha) compression curve (CSV) -> an RVE law file (JSON).
 
     rve fit curve.csv --kind table|chebyshev|polynomial [--order K] [--branch load]
-        [--alpha0 A] [--m M] --out law.json [--plot fit.png]
+        [--alpha0 A] [--m M] [--rescale-to A_NEW] --out law.json [--plot fit.png]
 
 Prints the max and RMS relative residual and the condition number; the law file
 carries the provenance: the curve's own provenance line (packing, contact law,
@@ -29,6 +29,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--alpha0", type=float, default=None, help="first-contact distension")
     parser.add_argument("--m", type=float, default=None,
                         help="similarity-law exponent m (e = 1 + 1/(2m))")
+    parser.add_argument("--rescale-to", type=float, default=None, dest="rescale_to",
+                        help="map the law onto [1, A] by the affine map of alpha - 1 "
+                             "(e.g. 1.428571 for a 70%% TMD specimen; docs/model/laws.md)")
     parser.add_argument("--out", required=True, help="law file to write (JSON)")
     parser.add_argument("--plot", default=None, help="PNG of data, law and residuals")
 
@@ -123,13 +126,17 @@ def run(args) -> int:
     }
     law, report = fit_law(alpha, p, kind=args.kind, order=args.order, alpha0=alpha0, m=m,
                           e=e, provenance=prov)
+    fitted = law
+    if args.rescale_to is not None:
+        law = law.rescaled(args.rescale_to)
+        print(f"law rescaled from alpha0 = {fitted.alpha0:.6g} to {law.alpha0:.6g}")
     out = law.save(args.out)
     print(f"max relative residual: {report.max_rel_residual:.6e}")
     print(f"RMS relative residual: {report.rms_rel_residual:.6e}")
     print(f"condition number: {report.condition_number:.6e}")
     print(f"{report.summary()}")
     print(f"law written to {out}")
-    if args.plot:
-        plot_fit(alpha, p, law, args.plot, report)
+    if args.plot:  # data against the law as fitted (before any rescaling)
+        plot_fit(alpha, p, fitted, args.plot, report)
         print(f"plot written to {args.plot}")
     return 0

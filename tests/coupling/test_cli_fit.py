@@ -70,6 +70,13 @@ def test_rve_fit_table_and_bad_input(tmp_path, capsys):
     a = np.linspace(1.0, ALPHA0_BCC, 50)[:-1]
     assert np.max(np.abs(law.alpha_of(law.pressure(a)) - a)) < 1e-10
     capsys.readouterr()
+    spec = tmp_path / "spec.json"
+    assert main(["fit", str(curve), "--kind", "table", "--rescale-to", repr(1 / 0.7),
+                 "--out", str(spec)]) == 0
+    rescaled = load_law(spec)
+    assert rescaled.alpha0 == 1 / 0.7 and rescaled.provenance["rescaled"]["from_alpha0"] == law.alpha0
+    r = (1 / 0.7 - 1.0) / (law.alpha0 - 1.0)
+    np.testing.assert_allclose(rescaled.pressure(1.0 + (a - 1.0) * r), law.pressure(a), rtol=1e-12)
     rc = main(["fit", str(curve), "--kind", "chebyshev", "--order", "80", "--out", str(out)])
     assert rc == 2 and "order" in capsys.readouterr().err
     rc = main(["fit", str(tmp_path / "missing.csv"), "--out", str(out)])

@@ -148,6 +148,8 @@ def test_refusals_say_where():
         PolynomialLaw([np.nan, 1.0], 1.4)
     with pytest.raises(ValueError, match="mu_s"):
         CarrollHolt(-1.0, 300e6, 1.4)
+    with pytest.raises(ValueError, match="alpha2"):
+        CarrollHolt(1e8, 300e6, 1.4, "full")  # 2 mu (alpha0 - 1) < Y: no plastic branch
 
 
 @pytest.mark.parametrize("make", LEARNED)
