@@ -232,8 +232,7 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
     ``provenance["stopped_at"]`` set (and written to ``partial_path``).
     Non-converged steps are listed in ``provenance["not_converged"]``.
     """
-    from micro.kernels import check_initial_overlaps
-    from micro.relax import relax
+    from micro.relax import check_initial_overlaps, relax
 
     if not isinstance(protocol, CompressionProtocol):
         raise ValueError("protocol must be a CompressionProtocol")
@@ -274,10 +273,14 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
     d_alpha = (alpha0 - protocol.alpha_min) / protocol.steps
     i_step = 0
 
+    f_scale = [0.0]  # largest mean contact force met so far [N]
+
     def record(pk, branch):
         nonlocal current, i_step
         res = relax(pk, law, force_tol_rel=protocol.force_tol_rel,
-                    max_iter=protocol.max_iter, raise_on_fail=False)
+                    max_iter=protocol.max_iter, raise_on_fail=False,
+                    force_tol_abs=protocol.force_tol_rel * 1e-3 * f_scale[0])
+        f_scale[0] = max(f_scale[0], res.mean_contact_force)
         current = res.packing
         if not res.converged:
             not_conv.append({"step": i_step, "alpha": float(pk.alpha),
@@ -300,11 +303,12 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
         for a in targets:
             record(current.scaled_to_alpha(float(a)) if i_step else current, 0)
         if protocol.unload:
+            p_max = max(r[1] for r in rows)
             a = protocol.alpha_min
             for _ in range(10 * protocol.steps):
                 a = a + d_alpha
                 p = record(current.scaled_to_alpha(a), 1)
-                if p <= 0.0:
+                if p <= 1e-9 * p_max:
                     break
     except KeyboardInterrupt:
         curve = make({"stopped_at": {"step": i_step, "alpha": float(current.alpha)},

@@ -1,0 +1,96 @@
+"""NumPy reference twins of micro/kernels.py (same signatures, O(N^2) over images).
+
+Written for clarity, not speed: every pair (i < j) and every periodic image within the
+largest contact distance, vectorised over pairs.  Tests compare the numba kernels
+against these.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from micro.kernels import (
+    CONTACT_EPS,
+    INFO_CONTACTS,
+    INFO_ENERGY,
+    INFO_MAX_SECANT,
+    INFO_MAX_STIFF,
+    INFO_OVERRANGE,
+    INFO_SUM_FORCE,
+    KIND_HERTZ,
+    KIND_SIMILARITY,
+)
+
+
+def pair_force_energy(kind, params, delta, R_i, R_j, mat_i, mat_j):
+    """Vectorised (F, U, dF/ddelta) of contacts with overlap delta > 0 (see kernels)."""
+    n = int(params[1])
+    A = params[2:].reshape(n, n)[mat_i, mat_j]
+    Rs = R_i * R_j / (R_i + R_j)
+    if kind == KIND_SIMILARITY:
+        p = 1.0 + 0.5 / params[0]
+        Ds = 2.0 * Rs
+        x = delta / Ds
+        return (A * Ds**2 * x**p, A * Ds**3 * x ** (p + 1.0) / (p + 1.0),
+                A * p * Ds * x ** (p - 1.0))
+    if kind == KIND_HERTZ:
+        return (A * np.sqrt(Rs) * delta**1.5, 0.4 * A * np.sqrt(Rs) * delta**2.5,
+                1.5 * A * np.sqrt(Rs * delta))
+    return A * delta, 0.5 * A * delta**2, A * np.ones_like(delta)
+
+
+def contact_forces(positions, radii, cell, material, kind, params, forces, stress, info):
+    """Same outputs as :func:`micro.kernels.contact_forces`, by brute force in NumPy."""
+    n = positions.shape[0]
+    forces[:, :] = 0.0
+    stress[:] = 0.0
+    info[:] = 0.0
+    rc = 2.0 * float(np.max(radii))
+    s = [int(math.ceil(rc / L)) + 1 for L in cell]
+    iu, ju = np.triu_indices(n, k=0)
+    base = positions[ju] - positions[iu]
+    base -= cell * np.round(base / cell)
+    acc_f = np.zeros((n, 3))
+    for a in range(-s[0], s[0] + 1):
+        for b in range(-s[1], s[1] + 1):
+            for c in range(-s[2], s[2] + 1):
+                shift = np.array([a, b, c], dtype=np.float64) * cell
+                self_pair = iu == ju
+                positive = (a > 0) or (a == 0 and (b > 0 or (b == 0 and c > 0)))
+                keep = ~self_pair | positive
+                i, j = iu[keep], ju[keep]
+                d = base[keep] + shift
+                r = np.sqrt(np.sum(d * d, axis=1))
+                touch = radii[i] + radii[j] - r > CONTACT_EPS * (radii[i] + radii[j])
+                if not np.any(touch):
+                    continue
+                i, j, d, r = i[touch], j[touch], d[touch], r[touch]
+                delta = radii[i] + radii[j] - r
+                F, U, k = pair_force_energy(kind, params, delta, radii[i], radii[j],
+                                            material[i], material[j])
+                nvec = d / r[:, None]
+                f = -F[:, None] * nvec
+                np.add.at(acc_f, i, f)
+                np.add.at(acc_f, j, -f)
+                full = f[:, :, None] * d[:, None, :]
+                stress[0] += full[:, 0, 0].sum()
+                stress[1] += full[:, 1, 1].sum()
+                stress[2] += full[:, 2, 2].sum()
+                stress[3] += 0.5 * (full[:, 1, 2] + full[:, 2, 1]).sum()
+                stress[4] += 0.5 * (full[:, 0, 2] + full[:, 2, 0]).sum()
+                stress[5] += 0.5 * (full[:, 0, 1] + full[:, 1, 0]).sum()
+                info[INFO_ENERGY] += U.sum()
+                info[INFO_CONTACTS] += len(F)
+                info[INFO_OVERRANGE] += np.sum(delta > np.minimum(radii[i], radii[j]))
+                info[INFO_MAX_SECANT] = max(info[INFO_MAX_SECANT], float(np.max(F / delta)))
+                info[INFO_MAX_STIFF] = max(info[INFO_MAX_STIFF], float(np.max(k)))
+                info[INFO_SUM_FORCE] += F.sum()
+    forces[:, :] = acc_f
+    stress[:] /= float(np.prod(cell))
+
+
+def coordination_number(n_contacts, n_particles):
+    """Mean contacts per particle Z = 2 N_c / N."""
+    return 2.0 * n_contacts / n_particles
