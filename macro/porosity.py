@@ -374,7 +374,6 @@ def porosity_update(eos_params, kind, law_params, J, state):
         )
         if status != STATUS_OK:
             state[ST_STATUS] = status
-            state[ST_ITER] = it
             return np.nan, np.nan
         alpha = alpha_new
         J_p = J
