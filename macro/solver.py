@@ -460,7 +460,7 @@ class Simulation:
         times = self.frame_times(t_end, output_interval)
         if writer is not None and self.t == 0.0:
             writer.write_frame(self)
-        for t_next in times[1:]:
+        for t_next in times[times > self.t * (1.0 + 1e-12)]:
             t_prev = self.t
             try:
                 self.advance_to(t_next)

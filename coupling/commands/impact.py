@@ -74,7 +74,81 @@ def run(args) -> int:
     parts.append(f"-> {args.out}")
     print("rve impact: " + ", ".join(parts))
     if args.plots:
-        from macro.plots_impact import write_single_run_plots
-
-        write_single_run_plots(res, args.plots)
+        for path in write_single_run_plots(res, args.plots):
+            print(f"rve impact: wrote {path}")
     return 0
+
+
+def write_single_run_plots(res, folder, profile_times=(24e-6, 72e-6, 96e-6)) -> list[str]:
+    """The single-run plots of a result (``macro.results.Results``) into ``folder``:
+    contact-pair displacements (paper Fig. 18), normalised energies and momentum
+    (Fig. 19), porosity and pressure profiles of porous bodies (Fig. 25). Returns paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    t_us = res.time * 1e6
+    written = []
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for key in res.contacts:
+        a, b = key.split("__")
+        ua = res.bodies[a].displacement[:, -1]
+        ub = res.bodies[b].displacement[:, 0]
+        ax.plot(t_us, ua * 1e3, label=f"{a} (last node)")
+        ax.plot(t_us, ub * 1e3, "--", label=f"{b} (first node)")
+    ax.set_xlabel("time [us]")
+    ax.set_ylabel("displacement [mm]")
+    ax.set_title("contact-pair displacements")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    written.append(str(out / "contact_displacements.png"))
+    fig.savefig(written[-1], dpi=120)
+    plt.close(fig)
+
+    first = next(iter(res.bodies.values()))
+    e0 = res.energy["kinetic"][0]
+    p0 = res.momentum[0]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    if e0 > 0:
+        for key, lab in (("total", "T.E."), ("kinetic", "K.E."), ("internal", "P.E."),
+                         ("contact", "contact")):
+            ax.plot(t_us, res.energy[key] / e0, label=lab)
+    if p0 != 0:
+        ax.plot(t_us, res.momentum / p0, label="L.M.")
+    ax.set_xlabel("time [us]")
+    ax.set_ylabel("normalised energy / momentum")
+    ax.set_title(f"E0 = {e0:.4g} J/m2, P0 = {p0:.4g} kg/(m s) ({first.name})")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    written.append(str(out / "energy_momentum.png"))
+    fig.savefig(written[-1], dpi=120)
+    plt.close(fig)
+
+    times = [t for t in profile_times if t <= res.time[-1]]
+    if not times:
+        times = [res.time[-1] / 4, res.time[-1] / 2, res.time[-1]]
+    for name, b in res.bodies.items():
+        if "porosity" not in b.fields:
+            continue
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax2 = ax.twinx()
+        Xc = 0.5 * (b.X[1:] + b.X[:-1])
+        Xc = (Xc - b.X[0]) * 1e3
+        for t in times:
+            k = int(np.argmin(np.abs(res.time - t)))
+            line = ax.plot(Xc, b.fields["porosity"][k], label=f"{res.time[k] * 1e6:.0f} us")
+            if "pressure" in b.fields:
+                ax2.plot(Xc, b.fields["pressure"][k] / 1e6, "--", color=line[0].get_color())
+        ax.set_xlabel(f"X in {name} [mm]")
+        ax.set_ylabel("porosity (solid)")
+        ax2.set_ylabel("pressure [MPa] (dashed)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        written.append(str(out / f"profiles_{name}.png"))
+        fig.savefig(written[-1], dpi=120)
+        plt.close(fig)
+    return written

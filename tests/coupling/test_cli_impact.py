@@ -1,0 +1,67 @@
+"""`rve impact` end to end on a small scene: result file, summary line, plots, errors."""
+
+import numpy as np
+
+from coupling.cli import main
+from macro.results import read_results
+
+SCENE = """
+[run]
+t_end = 3e-6
+output_interval = 0.5e-6
+
+[[body]]
+name = "projectile"
+length = 0.02
+elements = 20
+velocity = 100.0
+material = "delrin_steel"
+
+[[body]]
+name = "plunger"
+length = 0.01
+elements = 10
+material = "steel_304"
+
+[[body]]
+name = "specimen"
+length = 0.005
+elements = 10
+material = "nial_30_70"
+fixed_end = "back"
+record = ["porosity", "pressure"]
+"""
+
+
+def test_impact_writes_complete_results_summary_and_plots(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text(SCENE)
+    out = tmp_path / "r.h5"
+    rc = main(["impact", str(scene), "--velocity", "120", "--sigma0", "80e6",
+               "--out", str(out), "--plots", str(tmp_path / "plots")])
+    assert rc == 0
+    line = capsys.readouterr().out
+    assert "steps" in line and "max plunger displacement" in line and "mean porosity" in line
+    res = read_results(out)
+    assert res.status == "complete"
+    assert np.allclose(res.time[-1], 3e-6)
+    assert res.bodies["projectile"].v[0, 0] == 120.0
+    assert "velocity = 120.0" in res.scene and "sigma_0 = 80000000.0" in res.scene
+    assert res.law["specimen"]["rve"] == "ch"
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == [
+        "contact_displacements.png", "energy_momentum.png", "profiles_specimen.png"]
+
+
+def test_impact_bad_scene_exits_2_with_one_line(tmp_path, capsys):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(SCENE.replace('material = "steel_304"', 'material = "steel_304"\nfoo = 1'))
+    rc = main(["impact", str(scene), "--out", str(tmp_path / "x.h5")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "unknown key 'foo'" in err and err.count("\n") == 1
+
+
+def test_impact_refuses_a_time_step_above_the_stable_one(tmp_path, capsys):
+    scene = tmp_path / "dt.toml"
+    scene.write_text(SCENE.replace("output_interval = 0.5e-6", "output_interval = 0.5e-6\ndt = 1e-6"))
+    rc = main(["impact", str(scene), "--out", str(tmp_path / "x.h5")])
+    assert rc == 2 and "stable time step" in capsys.readouterr().err

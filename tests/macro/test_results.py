@@ -1,0 +1,56 @@
+"""HDF5 results: round trip, incremental frames, status of failed runs."""
+
+import h5py
+import numpy as np
+import pytest
+
+from macro.bodies import MAT_ELASTIC, Body, elastic_body
+from macro.results import ResultsWriter, read_results
+from macro.solver import Contact, Simulation
+
+
+def _sim(record=("stress_xx", "pressure")):
+    a = elastic_body("a", -0.01, 0.01, 10, 7800.0, 200e9, 0.3, velocity=5.0, record=record)
+    b = elastic_body("b", 0.0, 0.01, 10, 7800.0, 200e9, 0.3, fixed_end="back")
+    return Simulation([a, b], [Contact("a", "b", 1e15)])
+
+
+def test_round_trip_and_schema(tmp_path):
+    sim = _sim()
+    path = tmp_path / "run.h5"
+    with ResultsWriter(path, sim, scene_text="[run]\n", law={"rve": "none"}) as w:
+        sim.run(4e-6, 1e-6, writer=w)
+    res = read_results(path)
+    assert res.status == "complete" and res.complete
+    assert res.scene == "[run]\n" and res.law == {"rve": "none"}
+    assert np.allclose(res.time, [0, 1e-6, 2e-6, 3e-6, 4e-6])
+    a = res.bodies["a"]
+    assert a.x.shape == (5, 11) and a.v.shape == (5, 11)
+    assert set(a.fields) == {"stress_xx", "pressure"} and a.fields["pressure"].shape == (5, 10)
+    assert res.bodies["b"].fields == {}
+    assert np.allclose(a.x[-1], sim.x[:11]) and np.allclose(a.X, sim.X[:11])
+    e = res.energy
+    assert np.allclose(e["total"], e["kinetic"] + e["internal"] + e["contact"])
+    # momentum of a frame = sum m v of the stored velocities
+    assert res.momentum[-1] == pytest.approx(np.sum(sim.mass * sim.v))
+    assert res.contacts["a__b"].shape == (5,)
+    with h5py.File(path) as f:
+        assert f["time"].dtype == np.float64 and f["time"].maxshape == (None,)
+
+
+def test_failed_run_keeps_frames_and_says_where(tmp_path):
+    good = elastic_body("a", -0.01, 0.01, 10, 7800.0, 200e9, 0.3, velocity=5.0)
+    X = np.linspace(0.0, 0.01, 11)
+    bad = Body(name="b", X=X, rho0=7800.0, kind=MAT_ELASTIC,
+               params=good.params.copy(), state0=np.zeros((10, 1)))
+    sim = Simulation([good, bad], [Contact("a", "b", 1e15)])
+    path = tmp_path / "fail.h5"
+    w = ResultsWriter(path, sim)
+    sim.run(1e-6, 0.5e-6, writer=None)
+    w.write_frame(sim)
+    sim.v[15] = np.nan  # node 4 of body b
+    with pytest.raises(FloatingPointError):
+        sim.run(3e-6, 0.5e-6, writer=w)
+    res = read_results(path)
+    assert res.status.startswith("failed: ") and "body 'b'" in res.status
+    assert res.time.size == 1 and res.time[0] == pytest.approx(1e-6)
