@@ -352,6 +352,29 @@ class CarrollHolt(RVELaw):
         return {"variant": self.variant}
 
 
+def _check_hermite_monotone(x, w, s):
+    """Every cubic Hermite piece non-increasing: for secant d_k < 0 the slope ratios
+    a = s_k/d_k, b = s_k+1/d_k lie in [0, 3] (the de Boor-Swartz box, sufficient, which
+    PCHIP slopes satisfy); for d_k = 0 both slopes are 0."""
+    if np.any(np.diff(w) > 0.0):
+        i = int(np.flatnonzero(np.diff(w) > 0.0)[0])
+        raise ValueError(f"TabulatedLaw: not monotone: p rises between alpha = {x[i]:.6g} "
+                         f"and {x[i + 1]:.6g}")
+    d = np.diff(w) / np.diff(x)
+    flat = d == 0.0
+    bad_flat = flat & ((s[:-1] != 0.0) | (s[1:] != 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.where(flat, 0.0, s[:-1] / d)
+        b = np.where(flat, 0.0, s[1:] / d)
+    tol = 3.0 * (1.0 + 1e-9)
+    bad = bad_flat | (a < 0.0) | (b < 0.0) | (a > tol) | (b > tol)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"TabulatedLaw: not monotone: node slopes {s[i]:.6g}, {s[i + 1]:.6g} "
+                         f"on [{x[i]:.6g}, {x[i + 1]:.6g}] (secant {d[i]:.6g}) leave the "
+                         f"monotone region")
+
+
 def _pchip_slopes(x, y):
     from scipy.interpolate import PchipInterpolator
 
@@ -398,6 +421,7 @@ class TabulatedLaw(RVELaw):
         s = np.minimum(s, 0.0)  # PCHIP of non-increasing data: slopes are <= 0 already
         n = alpha.size
         params = _as_params(np.concatenate([[n, alpha[0], alpha[-1], e], alpha, w, s]))
+        _check_hermite_monotone(alpha, w, s)
         _validate_learned("TabulatedLaw", KIND_TABLE, params, alpha)
         self._set(KIND_TABLE, params, provenance)
 
@@ -413,6 +437,8 @@ class TabulatedLaw(RVELaw):
             raise ValueError("TabulatedLaw: nodes must increase")
         if nodes[0] != params[1] or nodes[-1] != params[2]:
             raise ValueError("TabulatedLaw: first/last node must equal alpha_lo/alpha0")
+        _check_hermite_monotone(nodes, params[HEADER + n:HEADER + 2 * n],
+                                params[HEADER + 2 * n:HEADER + 3 * n])
         _validate_learned("TabulatedLaw", KIND_TABLE, params, nodes)
         return cls._new(KIND_TABLE, params, provenance)
 

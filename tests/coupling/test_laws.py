@@ -136,6 +136,12 @@ def test_refusals_say_where():
         TabulatedLaw(a, bad)
     with pytest.raises(ValueError, match=r"p\(alpha0\)"):
         TabulatedLaw(a, p + 1.0)
+    good = make_table()
+    steep = good.params.copy()
+    n = int(steep[0])
+    steep[4 + 2 * n + 3] *= 10.0  # a node slope far outside the monotone box
+    with pytest.raises(ValueError, match="monotone region"):
+        TabulatedLaw.from_params(steep)
     with pytest.raises(ValueError, match="alpha0"):
         ChebyshevLaw([1.0, -0.5], 1.0, 1.2)  # w(alpha0) = 0.5 != 0
     with pytest.raises(ValueError, match="not monotone"):
