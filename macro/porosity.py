@@ -614,6 +614,39 @@ def porous_eos_params(rho_s0, alpha0, Q, q, kind, law_params, nu_s, K_s=None, fi
     return _with_table(head, kind, law, int(n_table))
 
 
+def dense_eos_params(rho_s0, Q, q, nu_s, K_s=None):
+    """eos_params of the solid without pores (alpha0 = 1, v0 = v_s0): the dense branch only.
+
+    The element starts dense (``porosity_initial_state`` sets the dense flag), so
+    p = Eq. 12 with v0 = v_s0 (the dense Hugoniot, Eq. 3) at v_s = J v0; the crush curve
+    passed to the kernel is never evaluated. The pole v_s,lim is that of the dense
+    Hugoniot.
+    """
+    _check_positive("rho_s0", rho_s0, " kg/m3")
+    check_born_meyer_params(1.0 / rho_s0, Q, q)
+    if not (math.isfinite(nu_s) and -1.0 < nu_s < 0.5):
+        raise ValueError(f"nu_s = {nu_s} is out of range; allowed -1 < nu_s < 0.5")
+    K_s = born_meyer_k0(Q, q) if K_s is None else K_s
+    _check_positive("K_s", K_s, " Pa")
+    v_s0 = 1.0 / rho_s0
+    head = np.zeros(EP_HEADER)
+    head[EP_VS0] = v_s0
+    head[EP_ALPHA0] = 1.0
+    head[EP_V0] = v_s0
+    head[EP_Q] = Q
+    head[EP_QEXP] = q
+    head[EP_JSTAR] = 1.0
+    head[EP_PSTAR] = 0.0
+    head[EP_KS] = K_s
+    head[EP_NUS] = nu_s
+    head[EP_VSLIM] = hugoniot_vs_limit(v_s0, 1.0, q)
+    head[EP_DENSE_TOL] = 1e-9
+    head[EP_RTOL] = 1e-12
+    head[EP_MAXIT] = 100
+    head[EP_MODE] = MODE_SOLVE
+    return np.ascontiguousarray(head)
+
+
 def full_compaction_J(eos_params, kind, law_params):
     """J where the loading curve reaches alpha = 1 + dense_tol (full compaction) [-]."""
     ep = np.asarray(eos_params, dtype=float)
@@ -677,6 +710,8 @@ def _with_table(head, kind, law, n):
 def porosity_initial_state(eos_params, kind, law_params):
     """State row of an unloaded element: alpha = alpha0, v_s = v_s0, J_p = J_un = 1, p = 0.
 
+    With ``dense_eos_params`` (alpha0 = 1) the row starts on the dense branch.
+
     K_load is the loading tangent at J = 1 (Eq. 30 slope, or the Eq. 12 slope).
     """
     ep = np.ascontiguousarray(eos_params, dtype=np.float64)
@@ -690,6 +725,12 @@ def porosity_initial_state(eos_params, kind, law_params):
     s[ST_JN] = 1.0
     s[ST_VSMIN] = ep[EP_VS0]
     s[ST_VSMIN_PREV] = ep[EP_VS0]
+    if ep[EP_ALPHA0] == 1.0:  # dense_eos_params: a solid without pores
+        s[ST_DENSE] = 1.0
+        s[ST_JUN] = 1.0
+        s[ST_KLOAD] = -ep[EP_VS0] * _hugoniot_dpdv(ep, ep[EP_VS0])
+        s[ST_BRANCH] = BR_DENSE
+        return s
     s[ST_KLOAD] = _loading_tangent(ep, int(kind), law, 1.0, 0.0, ep[EP_ALPHA0], ep[EP_VS0])
     s[ST_BRANCH] = BR_LINE
     return s

@@ -282,3 +282,21 @@ def test_learned_polynomial_law_reaches_full_compaction():
         assert p == pytest.approx(pr, rel=1e-9) and K == pytest.approx(Kr, rel=1e-5)
         assert abs(s[ST_ALPHA] * s[ST_VS] - J * e[EP_V0]) <= 1e-12 * J * e[EP_V0]
     assert s[ST_ALPHA] == 1.0 and s[ST_BRANCH] == BR_DENSE
+
+
+def test_dense_material_follows_dense_hugoniot():
+    from macro.porosity import dense_eos_params
+
+    e = dense_eos_params(RHO_S0, Q, QEXP, NU_S)
+    s = porosity_initial_state(e, KIND_CH_SIMPLE, LAW)
+    assert s[ST_ALPHA] == 1.0 and s[ST_BRANCH] == BR_DENSE
+    v_s0 = 1.0 / RHO_S0
+    for J in (1.0, 0.95, 0.8, 0.6, 0.9, 1.05):
+        p, K = porosity_update(e, KIND_CH_SIMPLE, LAW, J, s)
+        assert p == porous_hugoniot_pressure(J * v_s0, v_s0, v_s0, Q, QEXP)
+        assert K > 0.0 and s[ST_ALPHA] == 1.0
+    # the bulk modulus at the reference state is the cold-curve K0 = Q (q - 2)/3
+    s = porosity_initial_state(e, KIND_CH_SIMPLE, LAW)
+    h = 1e-7
+    p1, _ = porosity_update(e, KIND_CH_SIMPLE, LAW, 1.0 - h, s)
+    assert p1 / h == pytest.approx(Q * (QEXP - 2.0) / 3.0, rel=1e-5)
