@@ -288,7 +288,9 @@ def plot_fit(alpha, p, law: RVELaw, path, report: FitReport | None = None, title
     ax1.set_ylabel("p [MPa]")
     ax1.legend()
     if title or report is not None:
-        ax1.set_title(title or report.summary(), fontsize=7)
+        import textwrap
+
+        ax1.set_title("\n".join(textwrap.wrap(title or report.summary(), 80)), fontsize=8)
     sel = alpha <= a0
     p_floor = P_FLOOR_FRACTION * float(np.max(p[sel]))
     r = (law.pressure(alpha[sel]) - p[sel]) / np.maximum(np.abs(p[sel]), p_floor)
