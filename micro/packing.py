@@ -170,7 +170,7 @@ class Packing:
         return atoms
 
     def write_extxyz(self, path: str | Path) -> None:
-        """Write extended XYZ through ``ase.io`` (radius, material arrays; metres)."""
+        """Write extended XYZ through ``ase.io`` (see :func:`write_extxyz`)."""
         write_extxyz(self, path)
 
     def write_lammps_data(self, path: str | Path, density: float = 1.0) -> None:
@@ -389,21 +389,42 @@ def from_ase(atoms, radius=None) -> Packing:
                    np.asarray(mat, np.int64), tuple(names))
 
 
-def write_extxyz(packing: Packing, path: str | Path) -> None:
-    """Extended XYZ through ``ase.io.write`` with per-atom "radius" [m] and "material"."""
+def write_extxyz(packing: Packing, path: str | Path, length_unit: float | None = None) -> None:
+    """Extended XYZ through ``ase.io.write`` with per-atom "radius" and "material".
+
+    ASE writes floats with 8 decimals (``%16.8f``), which in metres would keep only
+    ~1e-8 m of a 50 um particle.  So the file stores lengths in a unit ``length_unit_m``
+    (default: the power of ten just below the mean diameter, e.g. 1e-5 m) recorded in the
+    comment line; :func:`read_extxyz` multiplies it back (files without it are metres).
+    """
     from ase.io import write
 
-    write(str(path), packing.to_ase(), format="extxyz")
+    if length_unit is None:
+        length_unit = 10.0 ** math.floor(math.log10(2.0 * float(np.mean(packing.radii))))
+    length_unit = _check_positive("length_unit", length_unit, "m")
+    scaled = packing.replace(positions=packing.positions / length_unit,
+                             radii=packing.radii / length_unit, cell=packing.cell / length_unit)
+    atoms = scaled.to_ase()
+    atoms.info["units"] = "length_unit_m"
+    atoms.info["length_unit_m"] = length_unit
+    write(str(path), atoms, format="extxyz")
 
 
 def read_extxyz(path: str | Path) -> Packing:
-    """Read what :func:`write_extxyz` wrote (or any orthorhombic extxyz with "radius")."""
+    """Read what :func:`write_extxyz` wrote (or any orthorhombic extxyz with "radius" [m])."""
     from ase.io import read
 
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"packing file {path} does not exist")
-    return from_ase(read(str(path), format="extxyz"))
+    atoms = read(str(path), format="extxyz")
+    unit = float(atoms.info.get("length_unit_m", 1.0))
+    pk = from_ase(atoms)
+    if unit != 1.0:
+        cell = pk.cell * unit
+        pk = pk.replace(positions=_wrap(pk.positions * unit, cell), radii=pk.radii * unit,
+                        cell=cell)
+    return pk
 
 
 def write_lammps_data(packing: Packing, path: str | Path, density: float = 1.0) -> None:
@@ -423,12 +444,12 @@ def write_lammps_data(packing: Packing, path: str | Path, density: float = 1.0) 
         "",
     ]
     for k, ax in enumerate("xyz"):
-        lines.append(f"0.0 {packing.cell[k]!r} {ax}lo {ax}hi")
+        lines.append(f"0.0 {float(packing.cell[k])!r} {ax}lo {ax}hi")
     lines += ["", "Atoms # sphere", ""]
     for i in range(packing.n):
-        x, y, z = packing.positions[i]
+        x, y, z = (float(v) for v in packing.positions[i])
         t = int(packing.material[i])
-        lines.append(f"{i + 1} {t + 1} {2.0 * packing.radii[i]!r} {dens[t]!r} "
+        lines.append(f"{i + 1} {t + 1} {2.0 * float(packing.radii[i])!r} {float(dens[t])!r} "
                      f"{x!r} {y!r} {z!r}")
     Path(path).write_text("\n".join(lines) + "\n")
 
