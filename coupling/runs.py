@@ -1,0 +1,211 @@
+"""Cached, resumable impact runs: one HDF5 result file per configuration.
+
+A run is named by :func:`config_hash` of its scene (canonical TOML, so comments, key
+order and spelled-out defaults do not matter) and of its resolved RVE law (the
+``law_info`` dict of ``macro.scene.build_simulation``, so a law file whose contents
+change gets a new name). :func:`run_cached` skips a run whose ``<out_dir>/<hash>.h5``
+has status ``complete`` and recomputes anything else (a partial file of an interrupted
+run, a failed run). :func:`run_many` does a list of scenes, sequentially or over a
+``concurrent.futures.Executor``, and keeps going when one fails.
+
+The cache key holds the configuration only, not the solver's code: after a change of
+the solver, delete the cache folder (or use a new one).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from concurrent.futures import Executor, ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+HASH_VERSION = 1
+"""Bumped when the canonical form changes (old cache files are then not reused)."""
+
+
+def _canonical(obj):
+    """JSON-able canonical form: dicts by sorted key, tuples as lists, numpy to Python,
+    floats by repr (round-trip exact); a NaN/inf refuses (ValueError)."""
+    if isinstance(obj, dict):
+        return {str(k): _canonical(v) for k, v in sorted(obj.items(), key=lambda kv: str(kv[0]))}
+    if isinstance(obj, list | tuple):
+        return [_canonical(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return [_canonical(v) for v in obj.tolist()]
+    if isinstance(obj, bool | str) or obj is None:
+        return obj
+    if isinstance(obj, np.integer | int):
+        return int(obj)
+    if isinstance(obj, np.floating | float):
+        x = float(obj)
+        if not math.isfinite(x):
+            raise ValueError(f"config value {x} is out of range; allowed finite numbers")
+        return repr(x)
+    raise ValueError(f"config value {obj!r} of type {type(obj).__name__} cannot be hashed; "
+                     "allowed dict, list, str, bool, int, float, numpy arrays")
+
+
+def config_hash(scene_text: str, law: dict | None) -> str:
+    """sha256 (hex) of the canonical form of a scene's TOML text and its law info.
+
+    The text is parsed (``tomllib``) and dumped as sorted-key JSON with floats by repr,
+    so whitespace, comments and key order do not change the hash, while any value does.
+    Pass the canonical text ``macro.scene.scene_to_toml(scene)`` so that defaults
+    spelled out or left implicit hash the same (:func:`run_cached` does).
+    """
+    if not isinstance(scene_text, str):
+        raise ValueError(f"scene_text = {type(scene_text).__name__}; allowed str")
+    try:
+        data = tomllib.loads(scene_text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"scene_text is not valid TOML: {exc}") from None
+    if law is not None and not isinstance(law, dict):
+        raise ValueError(f"law = {type(law).__name__}; allowed dict or None")
+    blob = json.dumps({"v": HASH_VERSION, "scene": _canonical(data),
+                       "law": _canonical(law or {})}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def result_status(path) -> str | None:
+    """The ``status`` attribute of a result file, or None if it is missing/unreadable."""
+    import h5py
+
+    p = Path(path)
+    if not p.is_file():
+        return None
+    try:
+        with h5py.File(p, "r") as f:
+            return str(f.attrs.get("status", ""))
+    except OSError:  # truncated / still open for writing elsewhere
+        return None
+
+
+def is_complete(path) -> bool:
+    """True when ``path`` is a result file whose run finished (status ``complete``)."""
+    return result_status(path) == "complete"
+
+
+def cached_path(scene, out_dir, law_resolver=None) -> Path:
+    """``out_dir/<config_hash>.h5`` of a ``macro.scene.Scene`` (it may not exist yet)."""
+    from macro.scene import build_simulation, scene_to_toml
+
+    _, law_info = build_simulation(scene, law_resolver=law_resolver)
+    return Path(out_dir) / f"{config_hash(scene_to_toml(scene), law_info)}.h5"
+
+
+def run_cached(scene, out_dir, law_resolver=None, progress=None) -> Path:
+    """Run ``scene`` (a ``macro.scene.Scene``) into ``out_dir/<hash>.h5`` unless that
+    file exists with status ``complete``; return the path.
+
+    Frames are written and flushed one by one (``macro.results.ResultsWriter``): an
+    interrupted run leaves a partial file (status not ``complete``) that the next call
+    recomputes from t = 0. A failing run records ``failed: <error>`` in the file and
+    the exception propagates. ``progress``: None or an object with ``update(dt)``,
+    called with the simulated time [s] advanced per output frame
+    (``macro.solver.Simulation.run``).
+    """
+    from macro.results import ResultsWriter
+    from macro.scene import Scene, build_simulation, scene_to_toml
+
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene = {type(scene).__name__}; allowed macro.scene.Scene")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    sim, law_info = build_simulation(scene, law_resolver=law_resolver)
+    text = scene_to_toml(scene)
+    path = out / f"{config_hash(text, law_info)}.h5"
+    if is_complete(path):
+        return path
+    path.unlink(missing_ok=True)
+    with ResultsWriter(path, sim, scene_text=text, law=law_info) as writer:
+        sim.run(scene.run["t_end"], scene.run["output_interval"], writer=writer,
+                progress=progress)
+    return path
+
+
+def _run_text(text, out_dir, law_resolver):
+    """Worker of :func:`run_many`: parse the canonical text (picklable) and run it."""
+    from macro.scene import parse_scene
+
+    return run_cached(parse_scene(text), out_dir, law_resolver=law_resolver)
+
+
+class RunsFailed(RuntimeError):
+    """Some runs of :func:`run_many` failed. ``paths``: one entry per scene (None where
+    it failed); ``errors``: list of (index, exception) in scene order."""
+
+    def __init__(self, paths, errors):
+        self.paths = paths
+        self.errors = errors
+        lines = [f"scene {i}: {type(e).__name__}: {e}" for i, e in errors]
+        super().__init__(f"{len(errors)} of {len(paths)} runs failed:\n  " + "\n  ".join(lines))
+
+
+def run_many(scenes, out_dir, executor: Executor | None = None, workers: int = 1,
+             law_resolver=None, progress=None, on_error: str = "raise") -> list:
+    """:func:`run_cached` of every scene; the result paths in the order of ``scenes``.
+
+    ``executor``: a ``concurrent.futures.Executor`` to submit the runs to; default
+    sequential in this process, or a ``ProcessPoolExecutor(workers)`` when
+    ``workers > 1`` (``law_resolver`` must then be picklable: a module-level function).
+    Identical scenes run once. A failing run does not stop the others; at the end
+    ``on_error="raise"`` raises :class:`RunsFailed` (with all paths and errors), and
+    ``"collect"`` returns the list with None where a run failed. ``progress``: None or
+    an object with ``update(n)``, called with 1 per finished scene.
+    """
+    from macro.scene import Scene, scene_to_toml
+
+    scenes = list(scenes)
+    for i, s in enumerate(scenes):
+        if not isinstance(s, Scene):
+            raise ValueError(f"scenes[{i}] = {type(s).__name__}; allowed macro.scene.Scene")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers = {workers!r} is out of range; allowed an integer >= 1")
+    if on_error not in ("raise", "collect"):
+        raise ValueError(f"on_error = {on_error!r}; allowed 'raise', 'collect'")
+    texts = [scene_to_toml(s) for s in scenes]
+    unique = list(dict.fromkeys(texts))
+    done: dict[str, Path | BaseException] = {}
+
+    def tick(n):
+        if progress is not None:
+            progress.update(n)
+
+    own = None
+    if executor is None and workers > 1 and len(unique) > 1:
+        import multiprocessing
+
+        own = executor = ProcessPoolExecutor(max_workers=workers,
+                                             mp_context=multiprocessing.get_context("spawn"))
+    try:
+        if executor is None:
+            for text in unique:
+                try:
+                    done[text] = _run_text(text, out_dir, law_resolver)
+                except Exception as exc:  # noqa: BLE001 - collected, reported at the end
+                    done[text] = exc
+                tick(texts.count(text))
+        else:
+            from concurrent.futures import as_completed
+
+            futures = {executor.submit(_run_text, t, str(out_dir), law_resolver): t
+                       for t in unique}
+            for fut in as_completed(futures):
+                text = futures[fut]
+                try:
+                    done[text] = Path(fut.result())
+                except Exception as exc:  # noqa: BLE001
+                    done[text] = exc
+                tick(texts.count(text))
+    finally:
+        if own is not None:
+            own.shutdown(wait=True, cancel_futures=True)
+    paths = [done[t] if isinstance(done[t], Path) else None for t in texts]
+    errors = [(i, done[t]) for i, t in enumerate(texts) if not isinstance(done[t], Path)]
+    if errors and on_error == "raise":
+        raise RunsFailed(paths, errors)
+    return paths
