@@ -292,11 +292,11 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
             raise FloatingPointError(f"non-finite stress/energy at step {i_step}, "
                                      f"alpha = {pk.alpha}")
         rows.append((pk.alpha, p, *s, res.coordination, res.max_force, res.energy, branch))
+        i_step += 1
         if partial_path is not None:
             make({"partial": True}).to_csv(partial_path)
         if progress is not None:
-            progress(i_step, planned, float(pk.alpha), float(p))
-        i_step += 1
+            progress(i_step - 1, planned, float(pk.alpha), float(p))
         return p
 
     try:
@@ -311,7 +311,8 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
                 if p <= 1e-9 * p_max:
                     break
     except KeyboardInterrupt:
-        curve = make({"stopped_at": {"step": i_step, "alpha": float(current.alpha)},
+        # step = number of points recorded = index of the step that did not finish
+        curve = make({"stopped_at": {"step": i_step, "last_alpha": float(current.alpha)},
                       "interrupted": True})
         if partial_path is not None:
             curve.to_csv(partial_path)
