@@ -1,0 +1,233 @@
+"""Resolve a scene's ``rve`` value into the (kind, params) a porous body runs with.
+
+``resolve_law(value, material, cache_dir=None) -> (kind, params, info)`` is a
+``law_resolver`` for :func:`macro.scene.build_simulation` (bind ``cache_dir`` with
+:func:`make_resolver`). ``value`` is one of
+
+* a law file path (JSON, :func:`coupling.laws.load_law`);
+* ``"bcc"``: the paper's BCC law (Section 5.1) derived on demand by our DEM
+  (:data:`BCC_RECIPE`: kappa = 530 MPa, m = 3, 6th-order polynomial, Eq. 64);
+* a packing recipe: a dict, or its TOML inline-table text ``"{lattice = 'bcc', ...}"``
+  (keys in :data:`RECIPE_DEFAULTS`). The packing is compressed with ``micro``
+  (numba DEM or LAMMPS), fitted with :func:`coupling.fit.fit_law` and cached as a law
+  file named by the SHA-256 of the normalised recipe in ``cache_dir`` (default
+  ``$MICRO_RVE_LAW_CACHE`` or ``~/.cache/micro-rve/laws``).
+
+A law whose alpha0 differs from the specimen's (a BCC packing has alpha0 = 8/(pi sqrt 3)
+= 1.4702, the paper's specimen 1/0.70 = 1.4286) is mapped with
+``law.rescaled(material.alpha0)`` (the affine map of alpha - 1, docs/model/laws.md);
+``info["rescaled"]`` says so. How the law then enters Algorithm 1:
+docs/model/law_coupling.md.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tomllib
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+RECIPE_FORMAT = 1
+"""Bumped whenever the meaning of a recipe (and so the cached law) changes."""
+
+RECIPE_DEFAULTS = {
+    "lattice": "bcc",  # micro.packing.lattice kind: "sc", "bcc", "fcc"
+    "cells": 1,  # conventional cubic cells per side (a perfect lattice is affine)
+    "diameter": 1e-4,  # particle diameter [m] (p(alpha) of a lattice does not depend on it)
+    "contact": "similarity",  # micro.contact law: "similarity" (Eq. 32)
+    "kappa": 530e6,  # similarity kappa [Pa] (Eq. 31, Section 5.1)
+    "m": 3.0,  # similarity exponent m (Section 5.1)
+    "alpha_min": 1.0,  # last distension of the compression
+    "steps": 40,  # loading increments
+    "backend": "numba",  # "numba" (micro.compress) or "lammps" (micro.lammps)
+    "fit": "polynomial",  # coupling.fit kind: "polynomial" (Eq. 64), "table", "chebyshev"
+    "order": 6,  # fit order (polynomial degree 6 as the paper; None = fit default)
+}
+"""Keys of a packing recipe and their defaults."""
+
+BCC_RECIPE = dict(RECIPE_DEFAULTS)
+"""The paper's BCC law (Section 5.1): BCC lattice, kappa = 530 MPa, m = 3, Eq. 64 fit."""
+
+LATTICES = ("sc", "bcc", "fcc")
+CONTACTS = ("similarity",)
+BACKENDS = ("numba", "lammps")
+FITS = ("polynomial", "table", "chebyshev")
+
+
+def default_cache_dir() -> Path:
+    """``$MICRO_RVE_LAW_CACHE`` or ``~/.cache/micro-rve/laws``."""
+    env = os.environ.get("MICRO_RVE_LAW_CACHE")
+    return Path(env) if env else Path.home() / ".cache" / "micro-rve" / "laws"
+
+
+def _bad(key, value, allowed):
+    return ValueError(f"recipe: {key} = {value!r} is out of range; allowed {allowed}")
+
+
+def normalise_recipe(recipe) -> dict:
+    """The recipe with defaults filled in and every value checked (ValueError naming
+    the key). Accepts a dict or TOML inline-table text."""
+    if isinstance(recipe, str):
+        text = recipe.strip()
+        try:
+            recipe = tomllib.loads(f"recipe = {text}")["recipe"]
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"recipe {text!r} is not a TOML inline table: {exc}") from None
+    if not isinstance(recipe, dict):
+        raise ValueError(f"recipe = {recipe!r}; allowed a dict or a TOML inline table")
+    unknown = sorted(set(recipe) - set(RECIPE_DEFAULTS))
+    if unknown:
+        raise ValueError(f"recipe: unknown key(s) {unknown}; allowed {sorted(RECIPE_DEFAULTS)}")
+    r = dict(RECIPE_DEFAULTS, **recipe)
+    for key, allowed in (("lattice", LATTICES), ("contact", CONTACTS), ("backend", BACKENDS),
+                         ("fit", FITS)):
+        if r[key] not in allowed:
+            raise _bad(key, r[key], f"one of {allowed}")
+    for key in ("cells", "steps"):
+        v = r[key]
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise _bad(key, v, "an integer >= 1")
+    if r["order"] is not None:
+        v = r["order"]
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise _bad("order", v, "an integer >= 1 (or omitted)")
+    for key, unit in (("diameter", " m"), ("kappa", " Pa"), ("m", "")):
+        v = r[key]
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) \
+                or v <= 0:
+            raise ValueError(f"recipe: {key} = {v!r}{unit} is out of range; allowed > 0")
+        r[key] = float(v)
+    a = r["alpha_min"]
+    if isinstance(a, bool) or not isinstance(a, int | float) or not math.isfinite(a) \
+            or not 0.5 <= a < 1.4:
+        raise _bad("alpha_min", a, "0.5 <= alpha_min < 1.4 (below the lattice's alpha0)")
+    r["alpha_min"] = float(a)
+    return r
+
+
+def recipe_sha256(recipe) -> str:
+    """SHA-256 of the canonical JSON of the normalised recipe (and RECIPE_FORMAT)."""
+    r = normalise_recipe(recipe)
+    text = json.dumps({"format": RECIPE_FORMAT, "recipe": r}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def compress_recipe(recipe, progress=None):
+    """The micro.compress.CompressionCurve of a (normalised) recipe on its backend."""
+    from micro.compress import CompressionProtocol
+    from micro.contact import SimilarityLaw
+    from micro.packing import lattice
+
+    r = normalise_recipe(recipe)
+    packing = lattice(r["lattice"], r["cells"], r["diameter"])
+    law = SimilarityLaw(kappa=r["kappa"], m=r["m"])
+    protocol = CompressionProtocol(alpha_min=r["alpha_min"], steps=r["steps"])
+    if r["backend"] == "lammps":
+        from micro.lammps import compress_lammps
+
+        return compress_lammps(packing, law, protocol)
+    from micro.compress import compress
+
+    return compress(packing, law, protocol, progress=progress)
+
+
+def fit_recipe_curve(recipe, curve):
+    """(law, FitReport) of a recipe's compression curve: ``coupling.fit.fit_law`` with the
+    recipe's kind/order and e = 1 + 1/(2m) from the contact law. The DEM may land a
+    hair below alpha = 1 by rounding of the remap (alpha = 1 - 2e-16): such points are
+    set to 1 (points clearly below 1 are refused by fit_law)."""
+    from coupling.fit import fit_law
+
+    r = normalise_recipe(recipe)
+    alpha = np.asarray(curve.alpha, dtype=np.float64)
+    alpha = np.where(np.abs(alpha - 1.0) <= 1e-12, 1.0, alpha)
+    p = np.asarray(curve.pressure, dtype=np.float64)
+    if not (np.all(np.isfinite(alpha)) and np.all(np.isfinite(p))):
+        raise FloatingPointError("compression curve has non-finite alpha or pressure")
+    prov = {"recipe": r, "recipe_sha256": recipe_sha256(r),
+            "compression": {k: v for k, v in curve.provenance.items()
+                            if k in ("backend", "packing", "contact", "protocol",
+                                     "not_converged", "wall_time_s")}}
+    return fit_law(alpha, p, kind=r["fit"], order=r["order"], m=r["m"], provenance=prov)
+
+
+def derive_cached(recipe, cache_dir=None):
+    """(law, path, cached): the recipe's law from the cache, or compressed, fitted and
+    written there (law JSON ``<sha>.json`` and the curve ``<sha>.csv``)."""
+    from coupling.laws import load_law
+
+    r = normalise_recipe(recipe)
+    sha = recipe_sha256(r)
+    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    path = folder / f"{sha}.json"
+    if path.is_file():
+        return load_law(path), path, True
+    curve = compress_recipe(r)
+    law, _ = fit_recipe_curve(r, curve)
+    folder.mkdir(parents=True, exist_ok=True)
+    curve.to_csv(folder / f"{sha}.csv")
+    tmp = folder / f".{sha}.{os.getpid()}.tmp"
+    law.save(tmp)
+    os.replace(tmp, path)  # atomic: concurrent workers never read half a file
+    return law, path, False
+
+
+def _is_recipe_text(value) -> bool:
+    return isinstance(value, str) and value.strip().startswith("{")
+
+
+def load_any_law(value, cache_dir=None):
+    """(law, info) for a law file path, ``"bcc"``, a recipe dict or recipe text."""
+    from coupling.laws import load_law
+
+    if isinstance(value, dict) or _is_recipe_text(value) or value == "bcc":
+        recipe = BCC_RECIPE if value == "bcc" else value
+        law, path, _ = derive_cached(recipe, cache_dir)
+        r = normalise_recipe(recipe)
+        # no "cached" flag in info: the info dict is part of the run's cache key
+        return law, {"source": "recipe", "recipe": r, "recipe_sha256": recipe_sha256(r),
+                     "file": str(path)}
+    if not isinstance(value, str | os.PathLike) or not str(value):
+        raise ValueError(f"rve = {value!r}; allowed 'ch', 'ch_full', 'dense', 'bcc', a law "
+                         "file or a packing recipe")
+    path = Path(value)
+    if not path.is_file():
+        raise FileNotFoundError(f"rve = {str(value)!r}: not 'ch', 'ch_full', 'dense', 'bcc', "
+                                "a packing recipe '{...}' nor an existing law file")
+    return load_law(path), {"source": "file", "file": str(path)}
+
+
+def resolve_law(value, material, cache_dir=None):
+    """(kind, params, info) of ``value`` for a porous body of ``material``
+    (macro.materials.PorousMaterial): the scene's ``law_resolver``.
+
+    "ch" / "ch_full" are resolved by macro (as Carroll-Holt with the material's
+    mu_s, Y, alpha0) and are also accepted here. A law with another alpha0 than the
+    material's 1/tmd is mapped with ``law.rescaled(material.alpha0)``.
+    """
+    if value in ("ch", "ch_full", "dense"):
+        from macro.specimen import resolve_law as macro_resolve
+
+        return macro_resolve(value, material)
+    law, info = load_any_law(value, cache_dir)
+    a0_mat = float(material.alpha0)
+    info = dict(info, law_class=type(law).__name__, law_alpha0=float(law.alpha0))
+    if abs(law.alpha0 - a0_mat) > 1e-9 * a0_mat:
+        law = law.rescaled(a0_mat)
+        info["rescaled"] = {"from_alpha0": info["law_alpha0"], "to_alpha0": a0_mat,
+                            "map": "alpha' = 1 + (alpha - 1)(alpha0' - 1)/(alpha0 - 1), "
+                                   "p'(alpha') = p(alpha)"}
+    kind = int(law.kind)
+    params = np.ascontiguousarray(law.params, dtype=np.float64)
+    info.update(kind=kind, params=params.tolist())
+    return kind, params, info
+
+
+def make_resolver(cache_dir=None):
+    """``resolve_law`` with ``cache_dir`` bound: ``law_resolver(value, material)``."""
+    return partial(resolve_law, cache_dir=cache_dir)
