@@ -24,7 +24,9 @@ stiffness = 1e16          # N/m3
 
 Porous bodies also take ``rve`` ("ch" Carroll-Holt, "ch_full", "dense", or anything a
 caller-supplied resolver understands, e.g. a law file), ``beta_c``, ``heating``
-("off" | "plastic" | "shock" | "all") and ``fixed_end`` ("none" | "front" | "back").
+("off" | "plastic" | "shock" | "all"), ``porosity_solver`` ("solve": bracketed solve of
+Algorithm 1 per update, or "table": PCHIP tables of the loading branch) and
+``fixed_end`` ("none" | "front" | "back").
 Any other key of a body must be a field of its material (e.g. ``sigma_0``, ``tmd``,
 ``E``): an override. Unknown keys are errors naming the key and the body.
 Default contact stiffness: K2 = 1e14 N/m3 when the body behind or ahead is porous,
@@ -49,7 +51,7 @@ K2_DEFAULT = 1e14
 
 RUN_KEYS = {"t_end", "output_interval", "dt_safety", "dt", "area"}
 BODY_KEYS = {"name", "length", "elements", "velocity", "material", "rve", "beta_c",
-             "viscosity", "heating", "record", "fixed_end"}
+             "viscosity", "heating", "record", "fixed_end", "porosity_solver"}
 CONTACT_KEYS = {"between", "stiffness"}
 HEATING = ("off", "plastic", "shock", "all")
 
@@ -148,7 +150,7 @@ def parse_scene(text: str) -> Scene:
         b["viscosity"] = _num(where, "viscosity", b.get("viscosity", 0.1), 0.0, lo_open=False)
         porous = isinstance(material, PorousMaterial)
         if not porous:
-            for k in ("rve", "heating"):
+            for k in ("rve", "heating", "porosity_solver"):
                 if k in b:
                     raise ValueError(f"{where}: key {k!r} applies only to porous materials")
         b["beta_c"] = _num(where, "beta_c", b.get("beta_c", 0.0), 0.0, lo_open=False)
@@ -162,6 +164,10 @@ def parse_scene(text: str) -> Scene:
             b.setdefault("heating", "off")
             if b["heating"] not in HEATING:
                 raise ValueError(f"{where}: heating = {b['heating']!r}; allowed {HEATING}")
+            b.setdefault("porosity_solver", "solve")
+            if b["porosity_solver"] not in ("solve", "table"):
+                raise ValueError(f"{where}: porosity_solver = {b['porosity_solver']!r}; "
+                                 "allowed 'solve', 'table'")
         b.setdefault("fixed_end", "none")
         if b["fixed_end"] not in ("none", "front", "back"):
             raise ValueError(f"{where}: fixed_end = {b['fixed_end']!r}; allowed 'none', "
@@ -239,7 +245,7 @@ def scene_to_toml(scene: Scene) -> str:
     for b in scene.bodies:
         lines += ["", "[[body]]"]
         for k in ("name", "length", "elements", "velocity", "material", "rve", "beta_c",
-                  "viscosity", "heating", "fixed_end"):
+                  "viscosity", "heating", "porosity_solver", "fixed_end"):
             if k in b:
                 lines.append(f"{k} = {_toml_value(b[k])}")
         lines.append(f"record = {_toml_value(list(b['record']))}")
@@ -294,7 +300,7 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
             from macro.specimen import resolve_law
 
             kind, params, info = resolve_law(b["rve"], mat, law_resolver)
-            kw.update(law=(kind, params), heating=b["heating"])
+            kw.update(law=(kind, params), heating=b["heating"], mode=b["porosity_solver"])
             laws[b["name"]] = info
         built.append(material_body(b["name"], x, b["length"], b["elements"], mat, **kw))
         x += b["length"]

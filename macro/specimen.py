@@ -195,14 +195,17 @@ def specimen_params_state(material, law, heating="off", elements=1, mode="solve"
     return params, state0, rho0, fields
 
 
-def specimen_body(name, x_start, length, elements, material, law=None, heating="off", **kw):
-    """A specimen body (macro.bodies.Body, kind MAT_SPECIMEN) of a PorousMaterial."""
+def specimen_body(name, x_start, length, elements, material, law=None, heating="off",
+                  mode="solve", **kw):
+    """A specimen body (macro.bodies.Body, kind MAT_SPECIMEN) of a PorousMaterial;
+    ``mode`` = "solve" | "table": how Algorithm 1 finds the loading branch."""
     from macro.bodies import MAT_SPECIMEN, Body
     from macro.mesh import uniform_nodes
 
     if law is None:
         law = (KIND_CH_SIMPLE, material.crush_params())
     X = uniform_nodes(x_start, length, elements)
-    params, state0, rho0, fields = specimen_params_state(material, law, heating, X.size - 1)
+    params, state0, rho0, fields = specimen_params_state(material, law, heating, X.size - 1,
+                                                         mode=mode)
     return Body(name=name, X=X, rho0=float(rho0), kind=MAT_SPECIMEN, params=params,
                 state0=state0, state_fields=fields, **kw)

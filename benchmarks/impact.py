@@ -1,0 +1,115 @@
+"""Benchmark of the 1D impact solver on the paper's 130 m/s scene.
+
+Prints: wall time of the whole run after compilation; ns per element-step of each
+material (each body alone, driven at 130 m/s against a rigid wall); the numba /
+NumPy-reference ratio measured in the same process on a shortened run; the cost of
+the optional pieces (heating, artificial viscosity, porosity solve vs table, recording
+everything vs only the interface). Results are recorded in docs/performance_impact.md.
+
+    .venv/bin/python benchmarks/impact.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import tempfile
+import time
+from pathlib import Path
+
+from macro.results import ResultsWriter
+from macro.scene import build_simulation, packaged_scene_text, parse_scene
+from macro.solver import Simulation
+
+
+def _paper(heating="all", record=None, mode="solve", viscosity=None, backend="numba"):
+    text = packaged_scene_text("paper")
+    text = text.replace('heating = "all"', f'heating = "{heating}"\nporosity_solver = "{mode}"')
+    if record is not None or heating != "all":
+        rec = record if record is not None else ["pressure", "alpha", "porosity"]
+        start = text.index("record = [")
+        end = text.index("]", start) + 1
+        text = text[:start] + "record = [" + ", ".join(f'"{r}"' for r in rec) + "]" + text[end:]
+    sim, _ = build_simulation(parse_scene(text), backend=backend)
+    if viscosity is not None:
+        sim.body_visc[:] = viscosity
+    return sim, text
+
+
+def timed_run(sim, t_end, writer=None, interval=0.5e-6):
+    sim.advance_to(1e-8)  # compile (or load from cache) outside the timing
+    t0 = time.perf_counter()
+    if writer is None:
+        sim.advance_to(t_end)
+    else:
+        sim.run(t_end, interval, writer=writer)
+    return time.perf_counter() - t0
+
+
+def per_material(steps=4000, dt=5e-9):
+    sim, _ = _paper()
+    out = {}
+    for b in sim.bodies:
+        body = dataclasses.replace(b, velocity=130.0, fixed_end="back", record=())
+        s = Simulation([body], [], dt=dt)
+        s.advance_to(dt)
+        t0 = time.perf_counter()
+        s.advance_to(dt * (steps + 1))
+        out[b.name] = (time.perf_counter() - t0) / (s.steps - 1) / body.elements * 1e9
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="30 us instead of 150 us")
+    args = ap.parse_args()
+    t_end = 30e-6 if args.quick else 150e-6
+
+    sim, _ = _paper()
+    wall = timed_run(sim, t_end)
+    ne = sim.l0.size
+    print(f"paper scene 130 m/s, {t_end * 1e6:.0f} us: wall {wall:.2f} s, {sim.steps} steps, "
+          f"{ne} elements, {wall / sim.steps / ne * 1e9:.0f} ns per element-step (mean)")
+
+    for name, ns in per_material().items():
+        print(f"  {name:<10s} {ns:7.0f} ns per element-step (alone, 130 m/s into a wall)")
+
+    t_short = 0.3e-6
+    a, _ = _paper()
+    b, _ = _paper(backend="reference")
+    wa = timed_run(a, t_short)
+    wb = timed_run(b, t_short)
+    print(f"numba / NumPy reference, {t_short * 1e6:.1f} us ({a.steps} steps): "
+          f"numba {wa / a.steps * 1e6:.1f} us/step, reference {wb / b.steps * 1e6:.0f} us/step,"
+          f" ratio {wb / b.steps / (wa / a.steps):.0f}x")
+
+    t_opt = min(t_end, 60e-6)
+    repeats = 3
+
+    def best(**kw):
+        return min(timed_run(_paper(**kw)[0], t_opt) for _ in range(repeats))
+
+    w0 = best(heating="off")
+    print(f"optional pieces over {t_opt * 1e6:.0f} us, best of {repeats} (base: heating off, "
+          f"no file): {w0:.2f} s")
+    for label, kw in (("heating all", dict(heating="all")),
+                      ("heating plastic", dict(heating="plastic")),
+                      ("no artificial viscosity", dict(heating="off", viscosity=0.0)),
+                      ("porosity table (PCHIP)", dict(heating="off", mode="table"))):
+        w = best(**kw)
+        print(f"  {label:<26s} {w:.2f} s ({(w / w0 - 1) * 100:+.0f} %)")
+    with tempfile.TemporaryDirectory() as d:
+        for label, rec in (("file, interface only", []),
+                           ("file, record everything", ["pressure", "alpha", "porosity",
+                                                        "stress_xx", "stress_yy",
+                                                        "plastic_strain"])):
+            walls = []
+            for _ in range(repeats):
+                s, text = _paper(heating="off", record=rec)
+                with ResultsWriter(Path(d) / "r.h5", s, scene_text=text) as w:
+                    walls.append(timed_run(s, t_opt, writer=w))
+            print(f"  {label:<26s} {min(walls):.2f} s ({(min(walls) / w0 - 1) * 100:+.0f} %)")
+
+
+if __name__ == "__main__":
+    main()
