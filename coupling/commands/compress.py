@@ -1,0 +1,147 @@
+"""`rve compress`: packing + contact law -> p(alpha) compression curve (CSV or HDF5).
+
+    rve compress bcc --cells 4 --kappa 530e6 --m 3 --diameter 50e-6 --alpha-min 1.0 \\
+        --steps 40 [--law similarity|hertz|linear] [--backend numba|lammps] [--ranks N] \\
+        [--unload] [--jitter A --seed S] --out curve.csv
+    rve compress FILE.extxyz|FILE.data ...   (a packing from a file)
+    rve compress random --n 200 --fraction 0.6 [--polydispersity 0.2] ...
+
+The default is the paper's BCC packing (Section 2.3.2, Fig. 7) with the similarity law
+kappa = 530 MPa, m = 3 (Section 5.1).  All lengths in metres (``--jitter`` too).
+The curve is written point by point as it goes (numba backend), so an interrupted run
+keeps what it has.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+LATTICES = ("bcc", "fcc", "sc")
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("packing", nargs="?", default="bcc",
+                        help="bcc | fcc | sc | random | a packing file (.extxyz, LAMMPS .data)")
+    g = parser.add_argument_group("packing")
+    g.add_argument("--cells", type=int, default=4, help="lattice cells per side (default 4)")
+    g.add_argument("--diameter", type=float, default=50e-6, help="particle diameter [m]")
+    g.add_argument("--n", type=int, default=128, help="particles of a random packing")
+    g.add_argument("--fraction", type=float, default=0.6,
+                   help="solid fraction of a random packing (default 0.6)")
+    g.add_argument("--polydispersity", type=float, default=None,
+                   help="lognormal sigma of the diameters of a random packing")
+    g.add_argument("--jitter", type=float, default=0.0,
+                   help="random displacement amplitude of every centre [m]")
+    g.add_argument("--seed", type=int, default=0, help="random seed (jitter, random packing)")
+    c = parser.add_argument_group("contact law")
+    c.add_argument("--law", choices=("similarity", "hertz", "linear"), default="similarity")
+    c.add_argument("--kappa", type=float, default=530e6, help="similarity kappa [Pa] (530e6)")
+    c.add_argument("--m", type=float, default=3.0, help="similarity exponent m (3)")
+    c.add_argument("--E", type=float, default=200e9, dest="E", help="Hertz modulus [Pa]")
+    c.add_argument("--nu", type=float, default=0.3, help="Hertz Poisson ratio")
+    c.add_argument("--k", type=float, default=1e5, help="linear stiffness [N/m]")
+    p = parser.add_argument_group("protocol")
+    p.add_argument("--alpha-min", type=float, default=1.0, dest="alpha_min",
+                   help="final distension (default 1.0; may be < 1)")
+    p.add_argument("--steps", type=int, default=40, help="loading steps (default 40)")
+    p.add_argument("--unload", action="store_true", help="unload until p = 0 afterwards")
+    p.add_argument("--force-tol", type=float, default=1e-6, dest="force_tol",
+                   help="relaxation tolerance relative to the mean contact force")
+    p.add_argument("--max-iter", type=int, default=100_000, dest="max_iter",
+                   help="relaxation iterations per step")
+    b = parser.add_argument_group("backend")
+    b.add_argument("--backend", choices=("numba", "lammps"), default="numba")
+    b.add_argument("--ranks", type=int, default=1, help="MPI ranks (lammps backend)")
+    parser.add_argument("--out", required=True, help="output curve (.csv, or .h5/.hdf5)")
+
+
+def build_packing(args):
+    """The packing the arguments describe (lattice, random or file, then jitter)."""
+    from micro import packing as pk
+
+    name = args.packing
+    if name in LATTICES:
+        packing = pk.lattice(name, args.cells, args.diameter)
+    elif name == "random":
+        packing = pk.random_packing(args.n, args.fraction, args.diameter, args.seed,
+                                    polydispersity=args.polydispersity)
+    else:
+        path = Path(name)
+        if not path.exists():
+            raise FileNotFoundError(f"packing '{name}' is neither {', '.join(LATTICES)}, "
+                                    "random, nor an existing file")
+        if path.suffix in (".data", ".lmp", ".lammps"):
+            packing = pk.read_lammps_data(path)
+        else:
+            packing = pk.read_extxyz(path)
+    if args.jitter:
+        packing = pk.jittered(packing, args.jitter, args.seed)
+    return packing
+
+
+def build_law(args):
+    from micro.contact import law_from_name
+
+    return law_from_name(args.law, kappa=args.kappa, m=args.m, E=args.E, nu=args.nu, k=args.k)
+
+
+def _write(curve, out: Path) -> None:
+    if out.suffix in (".h5", ".hdf5"):
+        if out.exists():
+            out.unlink()
+        curve.to_hdf5(out)
+    else:
+        curve.to_csv(out)
+
+
+def run(args) -> int:
+    from coupling.progress import progress
+    from micro.compress import CompressionProtocol, compress
+
+    out = Path(args.out)
+    if not out.parent.exists():
+        raise FileNotFoundError(f"output folder {out.parent} does not exist")
+    if args.ranks < 1:
+        raise ValueError(f"ranks = {args.ranks} is out of range; allowed >= 1")
+    law = build_law(args)
+    protocol = CompressionProtocol(alpha_min=args.alpha_min, steps=args.steps,
+                                   unload=args.unload, force_tol_rel=args.force_tol,
+                                   max_iter=args.max_iter)
+    packing = build_packing(args)
+    protocol.alphas(packing.alpha)  # validates alpha_min against alpha0 before any work
+    t0 = time.perf_counter()
+    planned = args.steps + 1 + (args.steps if args.unload else 0)
+    if args.backend == "lammps":
+        from micro.lammps import compress_lammps
+
+        curve = compress_lammps(packing, law, protocol, ranks=args.ranks)
+        _write(curve, out)
+    else:
+        partial = out if out.suffix not in (".h5", ".hdf5") else None
+        with progress(total=planned, desc="rve compress", unit="step") as bar:
+            def tick(i, n, alpha, p):
+                bar.update(1)
+                bar.set_postfix(alpha=f"{alpha:.4f}", p=f"{p:.3e} Pa", refresh=False)
+
+            curve = compress(packing, law, protocol, progress=tick, partial_path=partial)
+        _write(curve, out)
+    wall = time.perf_counter() - t0
+    prov = curve.provenance
+    n_load = int((curve.branch == 0).sum())
+    contacts = curve.coordination[-1] * packing.n / 2 if len(curve) else 0
+    print(f"rve compress: {len(curve)} points ({n_load} load, {len(curve) - n_load} unload), "
+          f"{packing.n} particles, {contacts:.0f} contacts at the last point, "
+          f"p_max = {curve.pressure.max() if len(curve) else 0.0:.4g} Pa, "
+          f"wall {wall:.2f} s -> {out}")
+    bad = prov.get("not_converged") or []
+    if bad:
+        print(f"rve compress: warning: {len(bad)} step(s) did not reach the force tolerance "
+              f"(see the provenance line of {out})", file=sys.stderr)
+    if prov.get("interrupted"):
+        print(f"rve compress: interrupted after {len(curve)} points "
+              f"(alpha = {prov['stopped_at']['last_alpha']:.6g}); they are kept in {out}",
+              file=sys.stderr)
+        return 130
+    return 0

@@ -1,0 +1,79 @@
+"""`rve compress` through coupling.cli.main: curves read back against the closed form."""
+
+import numpy as np
+import pytest
+
+from coupling.cli import main
+from micro.closed_form import lattice_pressure_closed_form
+from micro.compress import CompressionCurve
+from micro.contact import HertzLaw, SimilarityLaw
+from micro.packing import bcc, write_extxyz
+
+
+def test_default_bcc_curve_matches_closed_form(tmp_path, capsys):
+    out = tmp_path / "curve.csv"
+    rc = main(["compress", "bcc", "--cells", "2", "--kappa", "530e6", "--m", "3",
+               "--diameter", "50e-6", "--alpha-min", "0.95", "--steps", "12",
+               "--out", str(out)])
+    assert rc == 0
+    assert "13 points" in capsys.readouterr().out
+    c = CompressionCurve.read_csv(out)
+    pc = lattice_pressure_closed_form("bcc", SimilarityLaw(530e6, 3.0), 50e-6, c.alpha)
+    assert np.allclose(c.pressure[1:], pc[1:], rtol=1e-10, atol=0)
+    assert c.provenance["contact"] == {"law": "SimilarityLaw", "kind": 0, "kappa": 530e6,
+                                       "m": 3.0}
+    assert c.provenance["packing"]["n"] == 16
+
+
+def test_hertz_fcc_unload_to_hdf5(tmp_path):
+    out = tmp_path / "curve.h5"
+    rc = main(["compress", "fcc", "--cells", "1", "--law", "hertz", "--E", "70e9", "--nu",
+               "0.33", "--diameter", "1e-3", "--alpha-min", "1.2", "--steps", "5", "--unload",
+               "--out", str(out)])
+    assert rc == 0
+    c = CompressionCurve.read_hdf5(out)
+    assert set(c.branch) == {0, 1}
+    pc = lattice_pressure_closed_form("fcc", HertzLaw(70e9, 0.33), 1e-3, c.alpha)
+    assert np.allclose(c.pressure, pc, rtol=1e-9, atol=1e-9 * pc.max())
+
+
+def test_packing_from_file(tmp_path):
+    path = tmp_path / "p.extxyz"
+    write_extxyz(bcc(2, 50e-6), path)
+    out = tmp_path / "c.csv"
+    assert main(["compress", str(path), "--alpha-min", "1.1", "--steps", "4",
+                 "--out", str(out)]) == 0
+    c = CompressionCurve.read_csv(out)
+    pc = lattice_pressure_closed_form("bcc", SimilarityLaw(), 50e-6, c.alpha)
+    assert np.allclose(c.pressure[1:], pc[1:], rtol=1e-9)
+
+
+def test_jitter_and_random_run(tmp_path):
+    out = tmp_path / "j.csv"
+    assert main(["compress", "bcc", "--cells", "2", "--jitter", "1e-7", "--seed", "3",
+                 "--alpha-min", "1.3", "--steps", "3", "--out", str(out)]) == 0
+    assert len(CompressionCurve.read_csv(out)) == 4
+    out = tmp_path / "r.csv"
+    assert main(["compress", "random", "--n", "30", "--fraction", "0.55", "--law", "linear",
+                 "--alpha-min", "1.6", "--steps", "2", "--out", str(out)]) == 0
+    c = CompressionCurve.read_csv(out)
+    assert np.all(np.isfinite(c.pressure)) and c.pressure[-1] > 0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--kappa=-1"], "kappa"),
+    (["--m", "0"], "m ="),
+    (["--alpha-min", "2.0"], "alpha_min"),
+    (["--steps", "0"], "steps"),
+    (["--diameter=-1e-6"], "diameter"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, message):
+    rc = main(["compress", "bcc", "--cells", "1", *argv, "--out", str(tmp_path / "x.csv")])
+    assert rc == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+
+
+def test_missing_file(tmp_path, capsys):
+    assert main(["compress", str(tmp_path / "nope.extxyz"), "--out",
+                 str(tmp_path / "x.csv")]) == 2
