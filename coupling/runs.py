@@ -209,3 +209,26 @@ def run_many(scenes, out_dir, executor: Executor | None = None, workers: int = 1
     if errors and on_error == "raise":
         raise RunsFailed(paths, errors)
     return paths
+
+
+def with_mesh(scene, elements: dict | None = None, t_end: float | None = None,
+              output_interval: float | None = None):
+    """A copy of ``scene`` with other element counts per body (``elements`` {name: n})
+    and/or another ``t_end`` / ``output_interval`` [s]; re-validated, canonical text.
+    (``macro.scene.with_changes`` changes only the porous bodies' meshes.)"""
+    from macro.scene import Scene, parse_scene, scene_to_toml
+
+    elements = dict(elements or {})
+    names = [b["name"] for b in scene.bodies]
+    for k in elements:
+        if k not in names:
+            raise ValueError(f"elements: body {k!r} not in scene; bodies are {names}")
+    bodies = tuple(dict(b, elements=int(elements.get(b["name"], b["elements"])))
+                   for b in scene.bodies)
+    run = dict(scene.run)
+    if t_end is not None:
+        run["t_end"] = float(t_end)
+    if output_interval is not None:
+        run["output_interval"] = float(output_interval)
+    tmp = Scene(text="", run=run, bodies=bodies, contacts=scene.contacts)
+    return parse_scene(scene_to_toml(tmp))

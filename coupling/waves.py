@@ -2,8 +2,9 @@
 
 A front is the first arrival of a criterion at each element: the first time the field
 crosses a threshold (``above``: field >= threshold, e.g. pressure above a small value
-for the elastic precursor; ``below``: field <= threshold, e.g. distension alpha below
-alpha0 - delta for the compaction wave), linearly interpolated between output frames.
+for the elastic precursor, plastic strain above a small value for the plastic
+compaction wave; ``below``: field <= threshold, e.g. distension alpha below
+alpha0 - delta where pores collapse), linearly interpolated between output frames.
 Fronts running into material at rest have the same speed in material (X) and current
 (x) coordinates; behind the precursor the material moves, so :func:`front_positions`
 also gives the current position of each element at its arrival time. The wave speed
@@ -112,25 +113,42 @@ def front_positions(t, X_e, x_e, field, threshold, direction="above"):
     return ta, np.asarray(X_e, dtype=np.float64), cur
 
 
-def specimen_fronts(time, X, x, pressure, alpha, alpha0, p_threshold=1e6, d_alpha=1e-3):
-    """Elastic precursor and compaction front of a porous body from its history.
+def front_fits(time, X, x, field, threshold, direction="above"):
+    """(lab-frame WaveFit, material-frame WaveFit) of the front where ``field``
+    (frames x elements) crosses ``threshold``, entering at the body's front X[0].
 
-    ``X`` (nodes,) [m], ``x`` (frames x nodes) [m], ``pressure`` and ``alpha`` (frames x
-    elements). Precursor: pressure >= ``p_threshold`` [Pa]; compaction: alpha <=
-    alpha0 - ``d_alpha``. Positions are current coordinates of element centres,
-    measured from the body's initial front X[0]. Returns a dict of WaveFit:
-    ``precursor`` and ``compaction`` (current coordinates: the lab-frame speeds), and
-    ``precursor_material`` and ``compaction_material`` (material coordinates X - X[0]).
-    """
+    ``X`` (nodes,) [m], ``x`` (frames x nodes) [m]; positions are element centres
+    measured from X[0] (current coordinates for the lab frame)."""
     X = np.asarray(X, dtype=np.float64)
     x = np.asarray(x, dtype=np.float64)
     Xe = 0.5 * (X[1:] + X[:-1]) - X[0]
     xe = 0.5 * (x[:, 1:] + x[:, :-1]) - X[0]
+    ta, mat, cur = front_positions(time, Xe, xe, field, threshold, direction)
+    return fit_front(ta, cur), fit_front(ta, mat)
+
+
+def specimen_fronts(time, X, x, pressure, plastic_strain, p_threshold=1e6,
+                    eps_threshold=1e-2):
+    """The two waves of a porous body (paper Fig. 24): the elastic precursor (first
+    pressure >= ``p_threshold`` [Pa]) and the plastic compaction wave (first
+    equivalent plastic strain >= ``eps_threshold``), both entering at X[0].
+
+    Returns a dict of WaveFit: ``precursor`` and ``compaction`` (lab frame, current
+    coordinates) and ``precursor_material``, ``compaction_material`` (X - X[0]).
+    """
     out = {}
-    for key, fld, thr, direction in (("precursor", pressure, p_threshold, "above"),
-                                     ("compaction", alpha, alpha0 - d_alpha, "below")):
-        ta, mat, cur = front_positions(time, Xe, xe, fld, thr, direction)
-        # a front entering at X[0] reaches the elements in order of X
-        out[key] = fit_front(ta, cur)
-        out[key + "_material"] = fit_front(ta, mat)
+    for key, fld, thr in (("precursor", pressure, p_threshold),
+                          ("compaction", plastic_strain, eps_threshold)):
+        out[key], out[key + "_material"] = front_fits(time, X, x, fld, thr, "above")
     return out
+
+
+def pore_collapse_onset(time, X, alpha, alpha0, d_alpha=1e-3):
+    """(t [s], X - X[0] [m] of the element centre) where the distension first drops to
+    alpha0 - ``d_alpha``: where pore collapse begins; (NaN, NaN) if it never does."""
+    X = np.asarray(X, dtype=np.float64)
+    ta = first_crossing_times(time, alpha, alpha0 - d_alpha, "below")
+    if not np.any(np.isfinite(ta)):
+        return float("nan"), float("nan")
+    j = int(np.nanargmin(ta))
+    return float(ta[j]), float(0.5 * (X[j] + X[j + 1]) - X[0])

@@ -9,6 +9,7 @@ from coupling.waves import (
     first_crossing_times,
     fit_front,
     leading_ordered,
+    pore_collapse_onset,
     specimen_fronts,
 )
 
@@ -19,8 +20,9 @@ ALPHA0 = 1.0 / 0.7
 
 
 def synthetic(nodes=101, dt=0.25e-6, t_end=30e-6, t0=2e-6):
-    """A 20 mm body: a pressure ramp at C1 (10 MPa over 2 mm) and an alpha ramp at C2L
-    (alpha0 -> 1 over 1 mm); material behind the precursor moves at UP."""
+    """A 20 mm body: a pressure ramp at C1 (10 MPa over 2 mm), a plastic-strain ramp at
+    C2L (0 -> 0.05 over 1 mm) and an alpha ramp (alpha0 -> 1) with it; material behind
+    the precursor moves at UP."""
     X = np.linspace(0.0, 0.02, nodes)
     t = np.arange(0.0, t_end + 0.5 * dt, dt)
     s1 = C1 * (t[:, None] - t0) - X[None, :]  # distance behind the precursor [m]
@@ -30,14 +32,15 @@ def synthetic(nodes=101, dt=0.25e-6, t_end=30e-6, t0=2e-6):
     s2e = C2L * (t[:, None] - t0) - Xe[None, :]
     p = 10e6 * np.clip(s1e / 2e-3, 0.0, 1.0)
     alpha = ALPHA0 - (ALPHA0 - 1.0) * np.clip(s2e / 1e-3, 0.0, 1.0)
-    return t, X, x, p, alpha
+    eps = 0.05 * np.clip(s2e / 1e-3, 0.0, 1.0)
+    return t, X, x, p, eps, alpha
 
 
 def test_two_wave_speeds_recovered():
-    t, X, x, p, alpha = synthetic()
+    t, X, x, p, eps, alpha = synthetic()
     # thresholds mid-ramp: both frames that bracket a crossing lie on the linear ramp,
     # so in material coordinates the fitted fronts are exact
-    fronts = specimen_fronts(t, X, x, p, alpha, ALPHA0, p_threshold=5e6, d_alpha=0.2)
+    fronts = specimen_fronts(t, X, x, p, eps, p_threshold=5e6, eps_threshold=0.025)
     assert fronts["precursor_material"].speed == pytest.approx(C1, rel=1e-9)
     assert fronts["compaction_material"].speed == pytest.approx(C2L, rel=1e-9)
     # lab frame: the precursor runs into material at rest, speed C1; the compaction
@@ -57,13 +60,23 @@ def test_two_wave_speeds_recovered():
 def test_foot_threshold_error_bounded_by_frame_interval():
     """At a threshold near the foot of the ramp the bracketing frame may precede the
     front: each arrival is then early by less than one frame interval dt."""
-    t, X, x, p, alpha = synthetic()
-    f = specimen_fronts(t, X, x, p, alpha, ALPHA0, p_threshold=1e6, d_alpha=1e-3)
+    t, X, x, p, eps, alpha = synthetic()
+    f = specimen_fronts(t, X, x, p, eps, p_threshold=1e6, eps_threshold=1e-4)
     Xe = 0.5 * (X[1:] + X[:-1])
     exact = 2e-6 + (Xe + 2e-4) / C1
     err = exact - f["precursor_material"].t
     assert np.all(err >= -1e-15) and np.all(err < 0.25e-6)
     assert f["precursor_material"].speed == pytest.approx(C1, rel=2e-3)
+
+
+def test_pore_collapse_onset():
+    t, X, x, p, eps, alpha = synthetic()
+    t_on, X_on = pore_collapse_onset(t, X, alpha, ALPHA0, d_alpha=0.2)
+    # the alpha ramp (0.4286 over 1 mm) reaches alpha0 - 0.2 at 0.467 mm behind its
+    # head, first at the first element centre (0.1 mm)
+    assert X_on == pytest.approx(1e-4)
+    assert t_on == pytest.approx(2e-6 + (1e-4 + 0.2 / (ALPHA0 - 1.0) * 1e-3) / C2L, rel=1e-9)
+    assert np.isnan(pore_collapse_onset(t, X, alpha, ALPHA0, d_alpha=0.5)[0])
 
 
 def test_crossing_interpolates_linear_history():
