@@ -85,31 +85,31 @@ def main():
 
     t_opt = min(t_end, 60e-6)
     repeats = 3
-
-    def best(**kw):
-        return min(timed_run(_paper(**kw)[0], t_opt) for _ in range(repeats))
-
-    w0 = best(heating="off")
-    print(f"optional pieces over {t_opt * 1e6:.0f} us, best of {repeats} (base: heating off, "
-          f"no file): {w0:.2f} s")
-    for label, kw in (("heating all", dict(heating="all")),
-                      ("heating plastic", dict(heating="plastic")),
-                      ("no artificial viscosity", dict(heating="off", viscosity=0.0)),
-                      ("porosity table (PCHIP)", dict(heating="off", mode="table"))):
-        w = best(**kw)
-        print(f"  {label:<26s} {w:.2f} s ({(w / w0 - 1) * 100:+.0f} %)")
+    configs = {
+        "base (heating off, no file)": dict(heating="off"),
+        "heating all": dict(heating="all"),
+        "heating plastic": dict(heating="plastic"),
+        "no artificial viscosity": dict(heating="off", viscosity=0.0),
+        "porosity table (PCHIP)": dict(heating="off", mode="table"),
+        "file, interface only": dict(heating="off", record=[]),
+        "file, record everything": dict(heating="off", record=[
+            "pressure", "alpha", "porosity", "stress_xx", "stress_yy", "plastic_strain"]),
+    }
+    best = {k: float("inf") for k in configs}
     with tempfile.TemporaryDirectory() as d:
-        for label, rec in (("file, interface only", []),
-                           ("file, record everything", ["pressure", "alpha", "porosity",
-                                                        "stress_xx", "stress_yy",
-                                                        "plastic_strain"])):
-            walls = []
-            for _ in range(repeats):
-                s, text = _paper(heating="off", record=rec)
-                with ResultsWriter(Path(d) / "r.h5", s, scene_text=text) as w:
-                    walls.append(timed_run(s, t_opt, writer=w))
-            print(f"  {label:<26s} {min(walls):.2f} s ({(min(walls) / w0 - 1) * 100:+.0f} %)")
-
+        for _ in range(repeats):  # interleaved, so that load drifts hit every config
+            for label, kw in configs.items():
+                s, text = _paper(**kw)
+                if label.startswith("file"):
+                    with ResultsWriter(Path(d) / "r.h5", s, scene_text=text) as w:
+                        wall = timed_run(s, t_opt, writer=w)
+                else:
+                    wall = timed_run(s, t_opt)
+                best[label] = min(best[label], wall)
+    w0 = best["base (heating off, no file)"]
+    print(f"optional pieces over {t_opt * 1e6:.0f} us, best of {repeats} interleaved runs:")
+    for label, w in best.items():
+        print(f"  {label:<28s} {w:.2f} s ({(w / w0 - 1) * 100:+.0f} %)")
 
 if __name__ == "__main__":
     main()

@@ -18,7 +18,7 @@ from macro.solver import (
     material_update,
 )
 
-_material = material_update.py_func
+_material = getattr(material_update, "py_func", material_update)  # plain Python body
 
 
 def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_rho0,

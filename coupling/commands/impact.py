@@ -29,9 +29,12 @@ def _law_resolver(value, material):
     if not path.is_file():
         raise FileNotFoundError(f"--rve / rve = {value!r}: not 'ch', 'ch_full', 'dense' "
                                 "nor an existing law file")
+    import json
+
     law = laws.load_law(path)
     kind, params = law.kind, np.ascontiguousarray(law.params, dtype=np.float64)
-    return int(kind), params, {"file": str(path), "kind": int(kind)}
+    return int(kind), params, {"file": str(path), "kind": int(kind),
+                               "law": json.loads(law.to_json())}
 
 
 def run(args) -> int:
@@ -66,8 +69,9 @@ def run(args) -> int:
     parts = [f"wall {wall:.2f} s", f"{sim.steps} steps"]
     names = [b.name for b in sim.bodies]
     if len(names) >= 2:
-        plunger = res.bodies[names[1]]
-        parts.append(f"max plunger displacement {1e3 * np.abs(plunger.displacement[-1]).max():.3f} mm")
+        u = res.bodies[names[1]].displacement
+        parts.append(f"max plunger displacement {1e3 * np.abs(u).max():.3f} mm "
+                     f"(final {1e3 * np.abs(u[-1]).max():.3f} mm)")
     for b in res.bodies.values():
         if "porosity" in b.fields:
             parts.append(f"mean porosity ({b.name}) {b.fields['porosity'][-1].mean():.4f}")

@@ -65,3 +65,20 @@ def test_impact_refuses_a_time_step_above_the_stable_one(tmp_path, capsys):
     scene.write_text(SCENE.replace("output_interval = 0.5e-6", "output_interval = 0.5e-6\ndt = 1e-6"))
     rc = main(["impact", str(scene), "--out", str(tmp_path / "x.h5")])
     assert rc == 2 and "stable time step" in capsys.readouterr().err
+
+
+def test_impact_with_a_law_file_matches_the_builtin_ch(tmp_path, capsys):
+    """A Carroll-Holt law file through --rve gives the same run as rve = "ch"."""
+    from coupling.laws import CarrollHolt
+    from macro.materials import get_material
+
+    m = get_material("nial_30_70")
+    law = tmp_path / "ch.json"
+    CarrollHolt(m.mu_s, m.Y, m.alpha0).save(law)
+    scene = tmp_path / "s.toml"
+    scene.write_text(SCENE)
+    main(["impact", str(scene), "--out", str(tmp_path / "a.h5")])
+    main(["impact", str(scene), "--rve", str(law), "--out", str(tmp_path / "b.h5")])
+    a, b = read_results(tmp_path / "a.h5"), read_results(tmp_path / "b.h5")
+    assert b.law["specimen"]["file"] == str(law)
+    assert np.array_equal(a.bodies["specimen"].x, b.bodies["specimen"].x)
