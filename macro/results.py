@@ -5,7 +5,7 @@ Root attributes: ``scene`` (TOML text), ``version``, ``law`` (JSON), ``status``
 Datasets (float64, SI; frames along axis 0, resizable, flushed every frame):
 ``time`` [s]; ``bodies/<name>/X`` [m] (nodes); ``bodies/<name>/x`` [m], ``v`` [m/s]
 (frames x nodes); ``bodies/<name>/<field>`` (frames x elements) for the recorded
-fields; ``energy/kinetic|internal|contact|total`` [J/m2], ``momentum`` [kg/(m s)] per
+fields; the ``bodies`` group's attribute ``order`` (JSON list) keeps the scene order; ``energy/kinetic|internal|contact|total`` [J/m2], ``momentum`` [kg/(m s)] per
 unit area; ``contacts/<a>__<b>/force`` [N].
 """
 
@@ -48,6 +48,7 @@ class ResultsWriter:
                                               dtype="f8", chunks=True)
 
         make("time", None)
+        f.create_group("bodies").attrs["order"] = json.dumps([b.name for b in sim.bodies])
         for b in sim.bodies:
             g = f"bodies/{b.name}"
             f.create_dataset(f"{g}/X", data=b.X.astype(np.float64))
@@ -153,7 +154,9 @@ def read_results(path) -> Results:
     """Read a result file written by :class:`ResultsWriter`."""
     with h5py.File(path, "r") as f:
         bodies = {}
-        for name, g in f["bodies"].items():
+        order = json.loads(f["bodies"].attrs.get("order", "[]")) or sorted(f["bodies"])
+        for name in order:
+            g = f["bodies"][name]
             fields = {k: g[k][()] for k in g if k not in ("X", "x", "v")}
             bodies[name] = BodyResults(name=name, X=g["X"][()], x=g["x"][()], v=g["v"][()],
                                        fields=fields)

@@ -24,6 +24,7 @@ def test_round_trip_and_schema(tmp_path):
     assert res.status == "complete" and res.complete
     assert res.scene == "[run]\n" and res.law == {"rve": "none"}
     assert np.allclose(res.time, [0, 1e-6, 2e-6, 3e-6, 4e-6])
+    assert list(res.bodies) == ["a", "b"]
     a = res.bodies["a"]
     assert a.x.shape == (5, 11) and a.v.shape == (5, 11)
     assert set(a.fields) == {"stress_xx", "pressure"} and a.fields["pressure"].shape == (5, 10)
