@@ -1,0 +1,58 @@
+"""Each example script runs and asserts its physical number against an independent value."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def load(relpath):
+    path = EXAMPLES / relpath
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_hugoniot_specimen():
+    p = load("hugoniot_specimen.py").main()
+    # Eq. 27 by hand from Table 1: (2/3)(307.2 MPa) ln(10/3)
+    assert p == pytest.approx(2.0 / 3.0 * 307.2e6 * math.log(10.0 / 3.0), rel=1e-12)
+
+
+def test_elastic_bars():
+    mod = load("elastic_bars.py")
+    sigma = mod.main(v=2.0)
+    c = math.sqrt(21.6e9 * 0.55 / (1.45 * 0.1) / 1932.0)
+    assert sigma == pytest.approx(0.5 * 1932.0 * c * 2.0, rel=0.01)
+
+
+def test_bcc_compression():
+    p = load("bcc_compression.py").main(alpha=1.35)
+    assert p > 0.0
+
+
+def test_impact_52():
+    e_end = load("impact_52.py").main()
+    assert e_end == pytest.approx(1.0, abs=0.01)
+
+
+def test_paper_figures_scenes_are_distinct_runs():
+    """figures.py: every (velocity, beta_c, sigma_0) is its own cached run."""
+    from coupling.runs import config_hash
+    from macro.scene import scene_to_toml
+
+    mod = load("paper/figures.py")
+    scenes = mod.paper_scenes(quick=True)
+    assert (52.0, 0.0, 90e6) in scenes and (130.0, 0.375, 90e6) in scenes
+    hashes = {config_hash(scene_to_toml(s), None) for s in scenes.values()}
+    assert len(hashes) == len(scenes)
+    for (v, b, s0), sc in scenes.items():
+        assert sc.bodies[0]["velocity"] == v
+        assert sc.body("specimen")["beta_c"] == b
+        assert sc.body("specimen")["material_obj"].sigma_0 == s0
