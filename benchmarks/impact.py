@@ -59,6 +59,62 @@ def per_material(steps=4000, dt=5e-9):
     return out
 
 
+def specimen_breakdown(n=100_000, dt=1e-9):
+    """ns per update of the specimen's pieces along a monotone compaction J: 1 -> 0.72."""
+    import numpy as np
+    from numba import njit
+
+    from macro import specimen as sp
+    from macro.materials import get_material
+    from macro.porosity import porosity_update
+    from macro.strength import j2_update
+
+    @njit(cache=False)
+    def full(params, state, Js, dt):
+        acc = 0.0
+        for J in Js:
+            acc += sp.specimen_update(params, state, J, 1.0, 1.0, dt)[0]
+        return acc
+
+    @njit(cache=False)
+    def por(params, state, Js, dt):
+        e0, l0 = int(params[sp.SP_EOS_OFF]), int(params[sp.SP_LAW_OFF])
+        ep = params[e0:e0 + int(params[sp.SP_EOS_N])]
+        law = params[l0:l0 + int(params[sp.SP_LAW_N])]
+        acc = 0.0
+        for J in Js:
+            acc += porosity_update(ep, int(params[sp.SP_KIND]), law, J, state)[0]
+        return acc
+
+    @njit(cache=False)
+    def j2(params, state, Js, dt):
+        j0 = int(params[sp.SP_J2_OFF])
+        j2p = params[j0:j0 + int(params[sp.SP_J2_N])]
+        acc = 0.0
+        for J in Js:
+            acc += j2_update(j2p, state, J, 1.0, 1.0, dt, 30e9)[0]
+        return acc
+
+    m = get_material("nial_30_70")
+    Js = np.linspace(1.0, 0.72, n)
+    out = {}
+    for mode in ("solve", "table"):
+        for heating in ("off", "all"):
+            params, st0, _, _ = sp.specimen_params_state(m, (0, m.crush_params()), heating, 1,
+                                                         mode=mode)
+            ns = int(params[sp.SP_J2_STATE])
+            cases = [("specimen_update", full, slice(None))]
+            if heating == "off":
+                cases += [("porosity_update", por, slice(0, ns)), ("j2_update", j2, slice(ns, None))]
+            for name, fn, cols in cases:
+                fn(params, st0[0, cols].copy(), Js[:10], dt)
+                state = st0[0, cols].copy()
+                t0 = time.perf_counter()
+                fn(params, state, Js, dt)
+                out[(mode, heating, name)] = (time.perf_counter() - t0) / n * 1e9
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="30 us instead of 150 us")
@@ -73,6 +129,10 @@ def main():
 
     for name, ns in per_material().items():
         print(f"  {name:<10s} {ns:7.0f} ns per element-step (alone, 130 m/s into a wall)")
+
+    print("specimen pieces along a monotone compaction (ns per update):")
+    for (mode, heating, name), ns in specimen_breakdown().items():
+        print(f"  porosity {mode:<5s} heating {heating:<3s} {name:<16s} {ns:6.0f}")
 
     t_short = 0.3e-6
     a, _ = _paper()
@@ -94,6 +154,7 @@ def main():
         "file, interface only": dict(heating="off", record=[]),
         "file, record everything": dict(heating="off", record=[
             "pressure", "alpha", "porosity", "stress_xx", "stress_yy", "plastic_strain"]),
+        "base again (order check)": dict(heating="off"),
     }
     best = {k: float("inf") for k in configs}
     with tempfile.TemporaryDirectory() as d:
