@@ -36,8 +36,10 @@ def _specimen(res):
 def interface_history(res):
     """(t [s], u [m]): displacement of the plunger-specimen interface (the node of the
     body ahead of the specimen that touches it; the specimen's front node without one)."""
+    from coupling.workflows import body_order
+
     spec = _specimen(res)
-    names = list(res.bodies)
+    names = body_order(res)
     i = names.index(spec)
     u = (res.bodies[names[i - 1]].displacement[:, -1] if i > 0
          else res.bodies[spec].displacement[:, 0])

@@ -76,10 +76,19 @@ def paper_scene(velocity=130.0, beta_c=0.0, rve="ch", elements=None, t_end=None,
     return scene
 
 
+def body_order(res) -> list[str]:
+    """Body names in impact (scene) order; ``res.bodies`` is in the file's (alphabetical)
+    group order."""
+    import tomllib
+
+    return [b["name"] for b in tomllib.loads(res.scene)["body"]]
+
+
 def specimen_name(res) -> str:
     """The name of the (first) porous body of a result: the one recording porosity."""
-    for name, b in res.bodies.items():
-        if "porosity" in b.fields or "alpha" in b.fields:
+    for name in body_order(res):
+        f = res.bodies[name].fields
+        if "porosity" in f or "alpha" in f:
             return name
     raise ValueError("result has no porous body recording 'porosity' or 'alpha'")
 
@@ -112,7 +121,7 @@ def run_outcomes(path, tol=COMPACTION_TOL) -> dict:
     if not res.complete:
         raise ValueError(f"{where}: status = {res.status!r}; allowed 'complete'")
     spec = specimen_name(res)
-    names = list(res.bodies)
+    names = body_order(res)
     b = res.bodies[spec]
     f = b.fields
     alpha = f["alpha"] if "alpha" in f else 1.0 / (1.0 - f["porosity"])

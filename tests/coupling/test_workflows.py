@@ -133,6 +133,8 @@ def test_outcomes_physics(table):
     r = tab.row("ch", 130)
     assert r["final_compression"] == pytest.approx(u_front / 0.02, rel=1e-12)
     assert u_front == pytest.approx(u_if, rel=0.05)
+    u_plunger = res.bodies["plunger"].displacement[:, -1]  # its node at the specimen
+    assert r["max_plunger_displacement_m"] == np.max(np.abs(u_plunger))
 
 
 def test_table_files_round_trip_and_second_call_is_cached(table, laws):

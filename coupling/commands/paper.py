@@ -1,0 +1,376 @@
+"""`rve paper --out DIR [--quick]`: reproduce the paper's model results into one folder.
+
+Stages (each prints one line; the impact runs show a progress bar on a terminal):
+
+1. EOS and crush curve (Figs. 5-6, 17): ``coupling.commands.hugoniot.compute`` and its
+   plots.
+2. The BCC law (Sections 2.3.2, 5.1): a 1-cell BCC lattice (a perfect lattice deforms
+   affinely, so one cell is exact) with the similarity law kappa = 530 MPa, m = 3,
+   compressed by our DEM, fitted with the paper's 6th-order polynomial (Eq. 64),
+   cached as a law file in ``DIR/laws``; checked against the lattice closed form and,
+   when LAMMPS is importable (full mode), against LAMMPS.
+3. Impact runs on the paper's scene (cached in ``DIR/runs`` by configuration hash; an
+   interrupted call resumes with the complete runs): CH at the five velocities, sigma_0
+   variants at 130 m/s (Fig. 20), BCC at the five velocities (Figs. 32-34), beta_c
+   variants at 130 m/s (Figs. 35-36) and beta_c = 0.375 at the five velocities
+   (Figs. 37-41).
+4. Figures (``coupling.plots.fig_NN``, ``coupling.plots_compare`` for the law overlays)
+   into ``DIR/figures``, their numbers into ``DIR/numbers.json``.
+5. ``DIR/report.md`` (``coupling.report``): each figure beside the paper's statement and
+   our number; the timings of every stage.
+
+``--quick``: coarse meshes (projectile/plunger/specimen 32/8/16 elements), 100 us, two
+velocities (52, 130 m/s; a figure of another velocity uses the nearest), fewer
+sigma_0/beta_c variants, one process; for tests and a first look.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PaperConfig:
+    """What `rve paper` runs. Velocities [m/s], sigma_0 [Pa]; ``elements`` (projectile,
+    plunger, specimen) None = the packaged scene's mesh (320, 63, 200)."""
+
+    velocities: tuple = (52.0, 101.0, 112.0, 130.0, 139.0)
+    sigma0s: tuple = (60e6, 90e6, 120e6)
+    betas: tuple = (0.0, 0.125, 0.25, 0.375, 0.5)
+    beta_relaxed: float = 0.375
+    elements: tuple | None = None
+    hugoniot_points: int = 200
+    lammps_check: bool = True
+    t_end: float | None = None
+    name: str = "full"
+
+    def nearest(self, v) -> float:
+        """The run velocity closest to ``v`` (quick mode lacks some of the paper's)."""
+        return min(self.velocities, key=lambda x: abs(x - v))
+
+
+FULL = PaperConfig()
+QUICK = PaperConfig(velocities=(52.0, 130.0), sigma0s=(90e6, 120e6),
+                    betas=(0.0, 0.375), elements=(32, 8, 16), hugoniot_points=60,
+                    lammps_check=False, t_end=100e-6, name="quick")
+
+
+def add_arguments(parser):
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--quick", action="store_true",
+                        help="coarse meshes and fewer cases (seconds; for tests)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="impact runs in parallel worker processes [2; --quick: 1]")
+    parser.add_argument("--no-lammps", action="store_true",
+                        help="skip the LAMMPS cross-check of the BCC law")
+
+
+def _say(msg):
+    print(f"rve paper: {msg}", flush=True)
+
+
+def base_scene(cfg: PaperConfig):
+    """The packaged paper scene with the config's meshes."""
+    from macro.scene import Scene, packaged_scene_text, parse_scene, scene_to_toml
+
+    scene = parse_scene(packaged_scene_text("paper"))
+    if cfg.elements is None and cfg.t_end is None:
+        return scene
+    bodies = [dict(b) for b in scene.bodies]
+    if cfg.elements is not None:
+        if len(bodies) != len(cfg.elements):
+            raise ValueError(f"elements = {cfg.elements}; the paper scene has {len(bodies)} "
+                             "bodies")
+        for b, n in zip(bodies, cfg.elements, strict=True):
+            b["elements"] = int(n)
+    run = dict(scene.run)
+    if cfg.t_end is not None:
+        run["t_end"] = float(cfg.t_end)
+    return parse_scene(scene_to_toml(Scene(text="", run=run, bodies=tuple(bodies),
+                                           contacts=scene.contacts)))
+
+
+def run_plan(cfg: PaperConfig, bcc_file: str, lammps_file: str | None = None) -> dict:
+    """{(law, beta_c, velocity, sigma_0): scene} of every impact run (no duplicates)."""
+    from macro.scene import scene_to_toml, with_changes
+
+    base = base_scene(cfg)
+    s0 = 90e6
+    keys = []
+    keys += [("ch", 0.0, v, s0) for v in cfg.velocities]
+    keys += [("ch", 0.0, cfg.nearest(130.0), s) for s in cfg.sigma0s]
+    keys += [("bcc", 0.0, v, s0) for v in cfg.velocities]
+    keys += [("ch", b, cfg.nearest(130.0), s0) for b in cfg.betas]
+    keys += [("ch", cfg.beta_relaxed, v, s0) for v in cfg.velocities]
+    if lammps_file is not None:
+        keys.append(("bcc_lammps", 0.0, cfg.nearest(130.0), s0))
+    rve = {"ch": "ch", "bcc": bcc_file, "bcc_lammps": lammps_file}
+    plan = {}
+    for k in dict.fromkeys(keys):
+        law, beta, v, s = k
+        plan[k] = with_changes(base, velocity=v, beta_c=beta, sigma_0=s, rve=rve[law])
+    assert len({scene_to_toml(s) for s in plan.values()}) == len(plan)
+    return plan
+
+
+def bcc_law_stage(cfg, out: Path, use_lammps: bool) -> dict:
+    """Derive (or read from DIR/laws) the BCC law; check it; plot it. Returns numbers."""
+    from coupling.resolve import BCC_RECIPE, derive_cached, normalise_recipe
+    from macro.materials import get_material
+    from micro.closed_form import lattice_pressure_closed_form
+    from micro.contact import SimilarityLaw
+
+    laws_dir = out / "laws"
+    t0 = time.perf_counter()
+    law, path, cached = derive_cached(BCC_RECIPE, laws_dir)
+    r = normalise_recipe(BCC_RECIPE)
+    curve_csv = path.with_suffix(".csv")
+    from micro.compress import CompressionCurve
+
+    curve = CompressionCurve.read_csv(curve_csv)
+    a = np.maximum(curve.alpha, 1.0)
+    exact = lattice_pressure_closed_form("bcc", SimilarityLaw(r["kappa"], r["m"]),
+                                         r["diameter"], a)
+    big = exact > 0.01 * exact.max()
+    fit = law.provenance.get("fit", {})
+    mat = get_material("nial_30_70")
+    num = {
+        "law_file": str(path), "cached": cached, "kind": law.kind_name,
+        "alpha0_bcc": law.alpha0, "alpha0_specimen": mat.alpha0,
+        "p_full_compaction_MPa": float(law.pressure(1.0)) / 1e6,
+        "dem_vs_closed_form_max_rel": float(np.max(np.abs(curve.pressure[big] / exact[big] - 1))),
+        "fit_max_rel_residual": fit.get("max_rel_residual"),
+        "fit_rms_rel_residual": fit.get("rms_rel_residual"),
+        "n_points": int(curve.alpha.size),
+        "p_ch_crit_MPa": None,
+    }
+    from macro.crush import carroll_holt_p_crit
+
+    num["p_ch_crit_MPa"] = carroll_holt_p_crit(mat.Y, mat.alpha0) / 1e6
+    num["lammps"] = None
+    if use_lammps:
+        from micro.lammps import lammps_available
+
+        if lammps_available():
+            lrec = dict(BCC_RECIPE, backend="lammps")
+            llaw, lpath, _ = derive_cached(lrec, laws_dir)
+            lcurve = CompressionCurve.read_csv(lpath.with_suffix(".csv"))
+            n = min(lcurve.pressure.size, curve.pressure.size)
+            ok = curve.pressure[:n] > 0.01 * curve.pressure.max()
+            num["lammps"] = {"law_file": str(lpath), "curve_max_rel_diff": float(np.max(
+                np.abs(lcurve.pressure[:n][ok] / curve.pressure[:n][ok] - 1.0)))}
+    _plot_bcc_law(law, curve, mat, out / "figures" / "bcc_law.png")
+    num["wall_s"] = time.perf_counter() - t0
+    return num
+
+
+def _plot_bcc_law(law, curve, mat, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coupling.laws import CarrollHolt
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.semilogy(curve.alpha, np.maximum(curve.pressure, 1.0) / 1e6, "ko", ms=3,
+                fillstyle="none", label="our DEM, BCC 1 cell (kappa 530 MPa, m 3)")
+    a = np.linspace(1.0, law.alpha0, 300)
+    ax.semilogy(a, np.maximum(law.pressure(a), 1.0) / 1e6, "C0-", label="Eq. 64 fit (degree 6)")
+    r = law.rescaled(mat.alpha0)
+    a2 = np.linspace(1.0, r.alpha0, 300)
+    ax.semilogy(a2, np.maximum(r.pressure(a2), 1.0) / 1e6, "C1--",
+                label=f"rescaled to alpha0 = {mat.alpha0:.4f} (70 % TMD)")
+    ch = CarrollHolt.for_material(mat)
+    ax.semilogy(a2, np.maximum(ch.pressure(a2), 1.0) / 1e6, "C3:", label="Carroll-Holt (Eq. 26)")
+    ax.set_xlabel("distension alpha")
+    ax.set_ylabel("pressure p [MPa]")
+    ax.set_ylim(0.1, None)
+    ax.legend(fontsize=8)
+    ax.set_title("BCC law (Sections 2.3.2, 5.1) vs Carroll-Holt")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def hugoniot_stage(cfg, out: Path) -> dict:
+    """Figs. 5-6 (U_s-u_p without/with the low-pressure fix) and 17 (alpha(p))."""
+    from coupling.commands import hugoniot
+    from macro.materials import get_material
+
+    t0 = time.perf_counter()
+    mat = get_material("nial_30_70")
+    res = hugoniot.compute(mat, mat.tmd, n=cfg.hugoniot_points)
+    folder = out / "figures" / "hugoniot"
+    folder.mkdir(parents=True, exist_ok=True)
+    hugoniot._plots(res, folder)  # us_up.png (Figs. 5-6), p_v.png, alpha_p.png (Fig. 17)
+    nofix, fix = res["curves"]["porous"], res["curves"]["porous_fix"]
+    return {"p_crit_MPa": res["p_crit"] / 1e6, "alpha1": res["alpha1"], "alpha2": res["alpha2"],
+            "fix_simple": res["fix_simple"], "c_bulk_m_s": res["c_bulk"],
+            "us_min_nofix_m_s": float(np.min(nofix["U_s"])),
+            "us_first_nofix_m_s": float(nofix["U_s"][1]),
+            "us_min_fix_m_s": float(np.min(fix["U_s"])),
+            "us_first_fix_m_s": float(fix["U_s"][1]),
+            "wall_s": time.perf_counter() - t0}
+
+
+def figures_stage(cfg, runs: dict, out: Path) -> dict:
+    """Every impact figure from the runs {(law, beta, v, sigma0): Results}."""
+    from coupling import plots
+    from coupling import plots_compare as pc
+
+    t0 = time.perf_counter()
+    fd = out / "figures"
+    fd.mkdir(parents=True, exist_ok=True)
+    s0, br = 90e6, cfg.beta_relaxed
+    v130 = cfg.nearest(130.0)
+
+    def by_v(law, beta, vs=None):
+        vs = cfg.velocities if vs is None else [cfg.nearest(v) for v in vs]
+        return {v: runs[(law, beta, v, s0)] for v in dict.fromkeys(vs)}
+
+    ch, rel = by_v("ch", 0.0), by_v("ch", br)
+    three = (52.0, 101.0, 130.0)
+    two = (112.0, 139.0)
+    n = {}
+    n["18"] = plots.fig_18(ch[cfg.nearest(52)], fd / "fig_18.png")
+    n["19"] = plots.fig_19(ch[cfg.nearest(52)], fd / "fig_19.png")
+    n["20"] = plots.fig_20({s: runs[("ch", 0.0, v130, s)] for s in cfg.sigma0s},
+                           fd / "fig_20.png")
+    n["21"] = plots.fig_21(by_v("ch", 0.0, three), fd / "fig_21.png")
+    n["22"] = plots.fig_22(by_v("ch", 0.0, two), fd / "fig_22.png")
+    n["24"] = plots.fig_24(ch[cfg.nearest(139)], fd / "fig_24.png")
+    n["25"] = plots.fig_25(ch[v130], fd / "fig_25.png")
+    n["26"] = plots.fig_26(by_v("ch", 0.0, three), fd / "fig_26.png")
+    n["27"] = plots.fig_27(ch[cfg.nearest(112)], fd / "fig_27.png")
+    n["31"] = plots.fig_31(ch, fd / "fig_31.png")
+    pair3 = {"CH": by_v("ch", 0.0, three), "BCC": by_v("bcc", 0.0, three)}
+    n["32"] = pc.plot_interface_displacement(pair3, fd / "fig_32.png",
+                                             title="paper Fig. 32: BCC (symbols) vs CH "
+                                                   "(solid), interface displacement")
+    pair2 = {"CH": by_v("ch", 0.0, two), "BCC": by_v("bcc", 0.0, two)}
+    n["33"] = {v: pc.plot_material_points(pair2, v, fd / f"fig_33_{v:g}.png")
+               for v in dict.fromkeys(cfg.nearest(x) for x in two)}
+    n["34"] = plots.fig_26(by_v("bcc", 0.0, three), fd / "fig_34.png", figure="34")
+    n["34"]["full_compaction_us_ch"] = n["26"]["full_compaction_us"]
+    n["35"] = plots.fig_35({b: runs[("ch", b, v130, s0)] for b in cfg.betas}, fd / "fig_35.png")
+    n["36"] = plots.fig_36({b: runs[("ch", b, v130, s0)] for b in cfg.betas}, fd / "fig_36.png")
+    n["37"] = plots.fig_37(by_v("ch", br, three), fd / "fig_37.png", beta_c=br)
+    n["38"] = plots.fig_38(by_v("ch", br, two), fd / "fig_38.png", beta_c=br)
+    n["39"] = plots.fig_39(by_v("ch", br, three), fd / "fig_39.png", beta_c=br)
+    n["40"] = plots.fig_40({0.0: ch, br: rel}, fd / "fig_40.png")
+    n["41"] = plots.fig_27(rel[cfg.nearest(112)], fd / "fig_41.png")
+    n["wall_s"] = time.perf_counter() - t0
+    return n
+
+
+def outcome_rows(cfg, paths: dict) -> list:
+    """coupling.workflows.run_outcomes of every run, with its configuration."""
+    from coupling.workflows import run_outcomes
+
+    rows = []
+    for (law, beta, v, s0), p in paths.items():
+        row = {"law": law if s0 == 90e6 else f"{law}, sigma_0 = {s0 / 1e6:g} MPa",
+               "velocity_m_s": v, "beta_c": beta}
+        row.update(run_outcomes(p))
+        row["result"] = str(p)
+        rows.append(row)
+    return rows
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.floating | float):
+        x = float(obj)
+        return x if math.isfinite(x) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def run(args) -> int:
+    from coupling.progress import progress
+    from coupling.report import write_report
+    from coupling.workflows import ComparisonTable, run_scenes
+    from macro.results import read_results
+
+    cfg = QUICK if args.quick else FULL
+    if args.workers is None:
+        args.workers = 1 if args.quick else 2
+    if args.workers < 1:
+        raise ValueError(f"--workers = {args.workers} is out of range; allowed >= 1")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    timings = {}
+    _say(f"{cfg.name} mode into {out}/ (workers: {args.workers})")
+
+    hug = hugoniot_stage(cfg, out)
+    timings["hugoniot"] = hug["wall_s"]
+    _say(f"[1/5] EOS and crush curve (Figs. 5-6, 17): p_crit = {hug['p_crit_MPa']:.1f} MPa "
+         f"({hug['wall_s']:.1f} s)")
+
+    law = bcc_law_stage(cfg, out, use_lammps=cfg.lammps_check and not args.no_lammps)
+    timings["bcc_law"] = law["wall_s"]
+    _say(f"[2/5] BCC law: {law['kind']}, p(alpha = 1) = {law['p_full_compaction_MPa']:.0f} MPa"
+         f", DEM vs closed form {law['dem_vs_closed_form_max_rel']:.1e}"
+         f"{' (cached)' if law['cached'] else ''} ({law['wall_s']:.1f} s)")
+
+    lammps_file = law["lammps"]["law_file"] if law["lammps"] else None
+    plan = run_plan(cfg, str(Path(law["law_file"]).resolve()),
+                    str(Path(lammps_file).resolve()) if lammps_file else None)
+    from coupling.resolve import make_resolver
+    from coupling.runs import cached_path, is_complete
+
+    resolver = make_resolver(out / "laws")
+    n_cached = sum(is_complete(cached_path(s, out / "runs", resolver)) for s in plan.values())
+    t0 = time.perf_counter()
+    _say(f"[3/5] impact runs: {len(plan)} ({n_cached} cached) ...")
+    with progress(total=len(plan), desc="impact runs", unit="run") as bar:
+        paths = run_scenes(list(plan.values()), out / "runs", workers=args.workers,
+                           cache_dir=out / "laws", progress=bar)
+    timings["impact_runs"] = time.perf_counter() - t0
+    _say(f"[3/5] impact runs done ({timings['impact_runs']:.1f} s)")
+    by_key = dict(zip(plan, paths, strict=True))
+    runs = {k: read_results(p) for k, p in by_key.items()}
+
+    figs = figures_stage(cfg, runs, out)
+    timings["figures"] = figs.pop("wall_s")
+    _say(f"[4/5] figures into {out / 'figures'}/ ({timings['figures']:.1f} s)")
+
+    rows = outcome_rows(cfg, by_key)
+    table = ComparisonTable(rows=tuple(rows), laws={}, out_dir=str(out))
+    table.write(out, stem="runs_table")
+    lam = None
+    if lammps_file:
+        v130 = cfg.nearest(130.0)
+        d_dem = table.row("bcc", v130)["max_plunger_displacement_m"]
+        d_lmp = table.row("bcc_lammps", v130)["max_plunger_displacement_m"]
+        lam = {"velocity_m_s": v130, "dem_mm": d_dem * 1e3, "lammps_mm": d_lmp * 1e3,
+               "rel_diff": abs(d_lmp / d_dem - 1.0)}
+    law["impact_dem_vs_lammps"] = lam
+    timings["total_before_report"] = time.perf_counter() - wall0
+    numbers = _jsonable({"config": {"mode": cfg.name, "velocities": cfg.velocities,
+                                    "sigma0s_Pa": cfg.sigma0s, "betas": cfg.betas,
+                                    "elements": cfg.elements or (320, 63, 200),
+                                    "workers": args.workers, "runs": len(plan),
+                                    "runs_cached_at_start": n_cached},
+                         "hugoniot": hug, "bcc_law": law, "figures": figs,
+                         "runs": rows, "timings_s": timings})
+    (out / "numbers.json").write_text(json.dumps(numbers, indent=1, allow_nan=False) + "\n")
+    report = write_report(out, numbers, table)
+    total = time.perf_counter() - wall0
+    _say(f"[5/5] report {report} (total {total:.1f} s)")
+    print(f"rve paper: total wall time {total:.1f} s", file=sys.stderr)
+    return 0
