@@ -5,7 +5,8 @@ order and spelled-out defaults do not matter) and of its resolved RVE law (the
 ``law_info`` dict of ``macro.scene.build_simulation``, so a law file whose contents
 change gets a new name). :func:`run_cached` skips a run whose ``<out_dir>/<hash>.h5``
 has status ``complete`` and recomputes anything else (a partial file of an interrupted
-run, a failed run). :func:`run_many` does a list of scenes, sequentially or over a
+run, a failed run); a ``<hash>.lock`` file (``flock``) keeps two processes from
+running the same configuration into the same folder at once. :func:`run_many` does a list of scenes, sequentially or over a
 ``concurrent.futures.Executor``, and keeps going when one fails.
 
 The cache key holds the configuration only, not the solver's code: after a change of
@@ -14,6 +15,7 @@ the solver, delete the cache folder (or use a new one).
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import math
@@ -120,10 +122,19 @@ def run_cached(scene, out_dir, law_resolver=None, progress=None) -> Path:
     path = out / f"{config_hash(text, law_info)}.h5"
     if is_complete(path):
         return path
-    path.unlink(missing_ok=True)
-    with ResultsWriter(path, sim, scene_text=text, law=law_info) as writer:
-        sim.run(scene.run["t_end"], scene.run["output_interval"], writer=writer,
-                progress=progress)
+    # one writer per configuration: another process running the same scene into the
+    # same folder holds the lock; wait for it, then reuse its result
+    with open(path.with_suffix(".lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            if is_complete(path):
+                return path
+            path.unlink(missing_ok=True)
+            with ResultsWriter(path, sim, scene_text=text, law=law_info) as writer:
+                sim.run(scene.run["t_end"], scene.run["output_interval"], writer=writer,
+                        progress=progress)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
     return path
 
 

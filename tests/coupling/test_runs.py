@@ -159,3 +159,22 @@ def test_run_many_validates(tiny, tmp_path):
         run_many([tiny], tmp_path, workers=0)
     with pytest.raises(ValueError, match="scenes"):
         run_many(["not a scene"], tmp_path)
+
+
+def test_concurrent_same_scene_runs_once(tiny, tmp_path, monkeypatch):
+    """Two callers of the same configuration: the second waits on the lock and reuses."""
+    from macro import solver
+
+    calls = []
+    original = solver.Simulation.run
+
+    def counting(self, *a, **k):
+        calls.append(1)
+        return original(self, *a, **k)
+
+    monkeypatch.setattr(solver.Simulation, "run", counting)
+    scene = with_changes(tiny, velocity=45.0)
+    with ThreadPoolExecutor(2) as ex:
+        paths = list(ex.map(lambda _: run_cached(scene, tmp_path), range(2)))
+    assert paths[0] == paths[1] and is_complete(paths[0])
+    assert len(calls) == 1
