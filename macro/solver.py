@@ -460,22 +460,22 @@ class Simulation:
         times = self.frame_times(t_end, output_interval)
         if writer is not None and self.t == 0.0:
             writer.write_frame(self)
-        for t_next in times[times > self.t * (1.0 + 1e-12)]:
-            t_prev = self.t
-            try:
+        try:
+            for t_next in times[times > self.t * (1.0 + 1e-12)]:
+                t_prev = self.t
                 self.advance_to(t_next)
-            except FloatingPointError as exc:
                 if writer is not None:
-                    writer.fail(f"failed: {exc}")
-                raise
-            except KeyboardInterrupt:
-                if writer is not None:
-                    writer.fail(f"interrupted at t = {self.t:.6g} s")
-                raise
+                    writer.write_frame(self)
+                if progress is not None:
+                    progress.update(self.t - t_prev)
+        except FloatingPointError as exc:
             if writer is not None:
-                writer.write_frame(self)
-            if progress is not None:
-                progress.update(self.t - t_prev)
+                writer.fail(f"failed: {exc}")
+            raise
+        except KeyboardInterrupt:
+            if writer is not None:
+                writer.fail(f"interrupted at t = {self.t:.6g} s")
+            raise
         if writer is not None:
             writer.complete()
         return times

@@ -55,3 +55,19 @@ def test_failed_run_keeps_frames_and_says_where(tmp_path):
     res = read_results(path)
     assert res.status.startswith("failed: ") and "body 'b'" in res.status
     assert res.time.size == 1 and res.time[0] == pytest.approx(1e-6)
+
+
+def test_interrupted_run_says_where_it_stopped(tmp_path):
+    sim = _sim()
+    path = tmp_path / "int.h5"
+
+    class Stop:
+        def update(self, dt):
+            if sim.t >= 2e-6:
+                raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt), ResultsWriter(path, sim) as w:
+        sim.run(5e-6, 1e-6, writer=w, progress=Stop())
+    res = read_results(path)
+    assert res.status == "interrupted at t = 2e-06 s"
+    assert np.allclose(res.time, [0, 1e-6, 2e-6])
