@@ -111,3 +111,14 @@ def test_build_lays_bodies_end_to_end_and_refuses_unknown_law():
                       elements=10)
     with pytest.raises(ValueError, match="rve = 'bcc_law.json'"):
         build_simulation(sc)
+
+
+@pytest.mark.parametrize("name,velocity,beta_c", [("paper", 130.0, 0.0), ("paper_52", 52.0, 0.0),
+                                                  ("paper_beta_c", 130.0, 0.375)])
+def test_packaged_scenes_and_their_example_copies(name, velocity, beta_c):
+    text = packaged_scene_text(name)
+    example = Path(__file__).resolve().parents[2] / "examples" / "paper" / f"{name}.toml"
+    assert example.read_text() == text
+    sc = parse_scene(text)
+    assert sc.bodies[0]["velocity"] == velocity
+    assert sc.body("specimen")["beta_c"] == beta_c
