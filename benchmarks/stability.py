@@ -1,0 +1,193 @@
+"""Stability map of the impact solver at the extremes; regenerates docs/stability.md.
+
+The paper scene (projectile -> plunger -> porous specimen on a rigid anvil), one
+parameter moved at a time from the baseline to the ends of its range (impact velocity,
+initial TMD, sigma_0, beta_c, penalty stiffness of both contacts, specimen mesh, law
+kind), each run for a short time. Every case ends in one of three outcomes:
+
+- ``complete``: all fields finite at every output frame;
+- ``stopped``: an exception naming the cause (ValueError before the run,
+  FloatingPointError during it); its message is recorded;
+- ``SILENT NaN``: the run finished but some field is not finite (a bug).
+
+    .venv/bin/python benchmarks/stability.py            # the full map (a few minutes)
+    .venv/bin/python benchmarks/stability.py --quick    # ends of each range only
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from macro.scene import build_simulation, parse_scene
+
+T_END = 40e-6  # s: the plunger wave reaches the specimen at ~6 us, compaction follows
+OUTPUT = 0.5e-6  # s
+
+BASELINE = {"velocity": 130.0, "tmd": 0.70, "sigma_0": 90e6, "beta_c": 0.0,
+            "stiffness": None, "elements": 200, "rve": "ch"}
+
+SWEEPS = {
+    "velocity": [1.0, 10.0, 52.0, 130.0, 300.0, 600.0, 1000.0],
+    "tmd": [0.50, 0.60, 0.70, 0.85, 0.95, 0.99],
+    "sigma_0": [10e6, 30e6, 90e6, 300e6, 1e9],
+    "beta_c": [0.0, 0.1, 0.25, 0.5],
+    "stiffness": [1e12, 1e13, 1e14, 1e16, 1e18],
+    "elements": [10, 50, 200, 800, 3200],
+    "rve": ["ch", "ch_full", "dense"],
+}
+QUICK = {k: [v[0], v[-1]] for k, v in SWEEPS.items()}
+
+SCENE = """
+[run]
+t_end = {t_end!r}
+output_interval = {output!r}
+
+[[body]]
+name = "projectile"
+length = 0.32
+elements = 320
+velocity = {velocity!r}
+material = "delrin_steel"
+
+[[body]]
+name = "plunger"
+length = 0.0315
+elements = 63
+material = "steel_304"
+
+[[body]]
+name = "specimen"
+length = 0.02
+elements = {elements}
+material = "nial_30_70"
+rve = "{rve}"
+heating = "all"
+beta_c = {beta_c!r}
+sigma_0 = {sigma_0!r}
+tmd = {tmd!r}
+fixed_end = "back"
+"""
+CONTACTS = """
+[[contact]]
+between = ["projectile", "plunger"]
+stiffness = {stiffness!r}
+
+[[contact]]
+between = ["plunger", "specimen"]
+stiffness = {stiffness!r}
+"""
+
+
+def scene_text(case: dict, t_end=T_END, output=OUTPUT) -> str:
+    """TOML of the baseline scene with ``case`` applied (stiffness None: the defaults)."""
+    c = dict(BASELINE, **case)
+    text = SCENE.format(t_end=t_end, output=output, **c)
+    if c["stiffness"] is not None:
+        text += CONTACTS.format(stiffness=float(c["stiffness"]))
+    return text
+
+
+def run_case(case: dict, t_end=T_END, output=OUTPUT) -> dict:
+    """Run one case; returns outcome, message, wall time [s], steps, max plunger
+    displacement [m] (its back face), final mean porosity [-] of the specimen."""
+    row = {"case": ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                             for k, v in case.items()) or "baseline",
+           "outcome": "", "message": "", "wall_s": 0.0, "steps": 0,
+           "plunger_disp_m": math.nan, "porosity": math.nan, "porosity_min": math.nan}
+    t0 = time.perf_counter()
+    sim = None
+    try:
+        sim, _ = build_simulation(parse_scene(scene_text(case, t_end, output)))
+        k_pl = [b.name for b in sim.bodies].index("plunger")
+        k_sp = [b.name for b in sim.bodies].index("specimen")
+        back = sim.node_offset[k_pl + 1] - 1
+        disp = 0.0
+        finite = True
+        for t in sim.frame_times(t_end, output)[1:]:
+            sim.advance_to(t)
+            disp = max(disp, float(sim.x[back] - sim.X[back]))
+            fields = [sim.x, sim.v, sim.sig, sim.state]
+            if not all(np.all(np.isfinite(f)) for f in fields):
+                finite = False
+                break
+        por = sim.field(k_sp, "porosity")
+        row["plunger_disp_m"] = disp
+        row["porosity"] = float(np.mean(por))
+        row["porosity_min"] = float(np.min(por))
+        row["outcome"] = "complete" if finite and np.all(np.isfinite(por)) else "SILENT NaN"
+    except (ValueError, FloatingPointError) as exc:
+        row["outcome"] = f"stopped ({type(exc).__name__})"
+        row["message"] = str(exc)
+    row["wall_s"] = time.perf_counter() - t0
+    row["steps"] = 0 if sim is None else sim.steps
+    return row
+
+
+def table(rows) -> str:
+    lines = ["| case | outcome | wall time [s] | steps | max plunger displacement [um] | "
+             "final porosity mean / min [-] | message |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        d, phi = r["plunger_disp_m"], r["porosity"]
+        d_txt = f"{d * 1e6:.1f}" if math.isfinite(d) else "-"
+        phi_txt = f"{phi:.4f} / {r['porosity_min']:.4f}" if math.isfinite(phi) else "-"
+        msg = r["message"].replace("|", "/")
+        lines.append(f"| {r['case']} | {r['outcome']} | {r['wall_s']:.2f} | {r['steps']} | "
+                     f"{d_txt} | {phi_txt} | {msg} |")
+    return "\n".join(lines)
+
+
+HEADER = """# Stability of the impact solver at the extremes
+
+Generated by `benchmarks/stability.py` (do not edit by hand; rerun it). Scene: the
+paper's projectile -> plunger -> specimen (`macro/scenes/paper.toml`, heating on),
+run to t = {t_end_us:g} us (the plunger wave reaches the specimen at ~6 us), output
+every {out_us:g} us. Baseline: {baseline}; each row moves one parameter (the stiffness
+row sets both contacts; the baseline uses the defaults K1 = 1e16, K2 = 1e14 N/m3).
+
+Outcomes: **complete** = every position, velocity, stress and state finite at every
+output frame; **stopped** = an exception naming the cause (message quoted); **SILENT
+NaN** = a run that finished with a non-finite field (none is expected: it is a bug).
+Max plunger displacement: of its back face (the specimen contact), over the frames.
+Final porosity: mean and minimum over the specimen's elements at the end of a complete
+run.
+Wall times on a shared 2-core machine (indicative only).
+
+"""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="only the ends of each range")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs"
+                                         / "stability.md"))
+    args = ap.parse_args(argv)
+    sweeps = QUICK if args.quick else SWEEPS
+    run_case({"elements": 10}, t_end=1e-6)  # compile (numba cache) outside the timings
+    rows = [run_case({})]
+    print(rows[-1])
+    for key, values in sweeps.items():
+        for v in values:
+            if v == BASELINE[key] or (key == "stiffness" and v is None):
+                continue
+            rows.append(run_case({key: v}))
+            print(rows[-1], flush=True)
+    base = ", ".join(f"{k} = {v}" for k, v in BASELINE.items() if v is not None)
+    text = HEADER.format(t_end_us=T_END * 1e6, out_us=OUTPUT * 1e6, baseline=base)
+    text += table(rows) + "\n"
+    bad = [r for r in rows if r["outcome"] == "SILENT NaN"]
+    text += (f"\n{len(rows)} cases: {sum(r['outcome'] == 'complete' for r in rows)} complete, "
+             f"{sum(r['outcome'].startswith('stopped') for r in rows)} stopped with a "
+             f"diagnostic, {len(bad)} silent NaN.\n")
+    Path(args.out).write_text(text)
+    print(f"wrote {args.out}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

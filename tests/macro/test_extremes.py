@@ -1,0 +1,200 @@
+"""Stability at the extremes: the edges of the map of docs/stability.md, pinned.
+
+Every run either completes with finite fields (and conserves energy: kinetic +
+internal + contact, the internal work counting elastic, plastic and viscous work),
+or stops with an exception that names the cause; none produces a NaN silently.
+Coarse meshes and short runs (the paper scene at 1/10 of its meshes, 20 us), so the
+whole file runs in seconds. The full map: ``benchmarks/stability.py``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from macro.bodies import elastic_body
+from macro.materials import get_material
+from macro.scene import build_simulation, parse_scene
+from macro.solver import Contact, Simulation
+from macro.specimen import specimen_body
+
+T_END = 20e-6  # s: the plunger wave reaches the specimen at ~6 us
+OUT = 1e-6  # s
+
+BASE = {"velocity": 130.0, "tmd": 0.70, "sigma_0": 90e6, "beta_c": 0.0, "stiffness": None,
+        "elements": 20, "rve": "ch", "heating": "all"}
+
+SCENE = """
+[run]
+t_end = {t_end!r}
+output_interval = {out!r}
+
+[[body]]
+name = "projectile"
+length = 0.32
+elements = 32
+velocity = {velocity!r}
+material = "delrin_steel"
+
+[[body]]
+name = "plunger"
+length = 0.0315
+elements = 8
+material = "steel_304"
+
+[[body]]
+name = "specimen"
+length = 0.02
+elements = {elements}
+material = "nial_30_70"
+rve = "{rve}"
+heating = "{heating}"
+beta_c = {beta_c!r}
+sigma_0 = {sigma_0!r}
+tmd = {tmd!r}
+fixed_end = "back"
+"""
+CONTACTS = """
+[[contact]]
+between = ["projectile", "plunger"]
+stiffness = {stiffness!r}
+
+[[contact]]
+between = ["plunger", "specimen"]
+stiffness = {stiffness!r}
+"""
+
+
+def scene_text(t_end=T_END, **case):
+    c = dict(BASE, **case)
+    text = SCENE.format(t_end=t_end, out=OUT, **c)
+    if c["stiffness"] is not None:
+        text += CONTACTS.format(stiffness=c["stiffness"])
+    return text
+
+
+def run(t_end=T_END, **case):
+    """(sim, e0): the scene advanced to t_end, every frame checked finite."""
+    sim, _ = build_simulation(parse_scene(scene_text(t_end, **case)))
+    e0 = sim.energies()["total"]
+    for t in sim.frame_times(t_end, OUT)[1:]:
+        sim.advance_to(t)
+        for name, a in (("x", sim.x), ("v", sim.v), ("sig", sim.sig), ("state", sim.state)):
+            assert np.all(np.isfinite(a)), f"silent non-finite {name} at t = {sim.t}"
+    return sim, e0
+
+
+def specimen_porosity(sim):
+    return sim.field([b.name for b in sim.bodies].index("specimen"), "porosity")
+
+
+EDGES = [
+    {"velocity": 1.0},
+    {"velocity": 1000.0},
+    {"tmd": 0.50},
+    {"tmd": 0.99},
+    {"sigma_0": 10e6},
+    {"sigma_0": 1e9},
+    {"beta_c": 0.5},
+    {"stiffness": 1e12},
+    {"stiffness": 1e18},
+    {"elements": 10},
+    {"rve": "ch_full"},
+    {"rve": "dense"},
+]
+
+
+@pytest.mark.parametrize("case", EDGES, ids=lambda c: "-".join(f"{k}={v}" for k, v in c.items()))
+def test_edges_of_the_map_complete_finite_and_conserve_energy(case):
+    sim, e0 = run(**case)
+    assert sim.t == pytest.approx(T_END)
+    e = sim.energies()
+    # explicit central differences with trapezoidal work: O(dt) drift, measured < 0.5 %
+    assert abs(e["total"] - e0) < 0.01 * e0
+    phi = specimen_porosity(sim)
+    tmd = case.get("tmd", BASE["tmd"])
+    if case.get("rve") == "dense":
+        assert np.all(phi == 0.0)
+    else:
+        assert np.all((phi >= 0.0) & (phi <= 1.0 - tmd + 1e-12))
+
+
+def test_porosity_trend_from_1_to_1000_m_per_s():
+    """1 m/s stays below every crush onset (alpha = alpha0 exactly); 1000 m/s fully
+    compacts the specimen face at the plunger; in between it decreases."""
+    finals = []
+    for v in (1.0, 300.0, 1000.0):
+        sim, _ = run(velocity=v, t_end=25e-6)
+        finals.append(specimen_porosity(sim))
+    assert np.all(finals[0] == pytest.approx(0.3, abs=1e-12))
+    assert finals[2][0] == 0.0
+    assert np.mean(finals[0]) > np.mean(finals[1]) > np.mean(finals[2])
+
+
+def test_penalty_stiffness_does_not_change_the_physics():
+    """K from 1e14 to 1e18 N/m3: the plunger face moves the same (gap = S / K is ~0.1 um
+    at 1e14 against a ~mm displacement), while K = 1e12 lets the gap open and delays it."""
+    disp = {}
+    for K in (1e12, 1e14, 1e18):
+        sim, _ = run(stiffness=K)
+        k = [b.name for b in sim.bodies].index("plunger")
+        back = sim.node_offset[k + 1] - 1
+        disp[K] = sim.x[back] - sim.X[back]
+    assert disp[1e18] == pytest.approx(disp[1e14], rel=0.02)
+    assert disp[1e12] < 0.95 * disp[1e14]
+
+
+# ------------------------------------------------------------------ clear diagnostics
+@pytest.mark.parametrize("case, words", [
+    ({"tmd": 0.0}, "tmd"),
+    ({"tmd": 1.2}, "tmd"),
+    ({"sigma_0": 0.0}, "sigma_0"),
+    ({"sigma_0": -1e6}, "sigma_0"),
+    ({"beta_c": 1.5}, "beta_c"),
+    ({"beta_c": -0.1}, "beta_c"),
+    ({"stiffness": 0.0}, "stiffness"),
+    ({"stiffness": -1e14}, "stiffness"),
+    ({"elements": 0}, "elements"),
+    ({"rve": "bogus"}, "rve"),
+    ({"velocity": float("nan")}, "velocity"),
+    ({"velocity": float("inf")}, "velocity"),
+])
+def test_out_of_range_input_is_refused_before_the_run(case, words):
+    text = scene_text(**case)
+    with pytest.raises(ValueError, match=words):
+        build_simulation(parse_scene(text))
+
+
+def test_fixed_step_above_the_stable_step_is_refused():
+    text = scene_text().replace("[run]\n", "[run]\ndt = 1e-6\n")
+    with pytest.raises(ValueError, match="above the stable time step"):
+        build_simulation(parse_scene(text))
+
+
+def test_compression_beyond_the_hugoniot_pole_stops_naming_body_and_element():
+    """A piston far beyond the map (20 km/s into 50 % TMD) drives J v0 below the pole of
+    Eq. 12 or inverts an element: the run stops with FloatingPointError naming the
+    specimen and an element, never a silent NaN."""
+    m = get_material("nial_30_70").with_overrides(tmd=0.5)
+    body = specimen_body("specimen", 0.0, 0.004, 20, m, velocity=20000.0, fixed_end="back")
+    sim = Simulation([body])
+    with pytest.raises(FloatingPointError, match=r"body 'specimen', element \d+"):
+        sim.advance_to(1e-6)
+
+
+# ------------------------------------------------------------------ a bug, pinned
+@pytest.mark.xfail(strict=True, reason=(
+    "macro/solver.py Simulation._assemble: self.v = np.concatenate([np.full(b.X.size, "
+    "b.velocity) ...]) takes the dtype of b.velocity; an int velocity (Body(velocity=300)) "
+    "makes v an int64 array and the kernel truncates every velocity update silently. Fix: "
+    "np.full(b.X.size, float(b.velocity)) (or coerce in Body.__post_init__)."))
+def test_integer_initial_velocity_runs_like_the_float_one():
+    def final(v0):
+        a = elastic_body("a", -0.01, 0.01, 20, 7800.0, 200e9, 0.3, velocity=v0)
+        b = elastic_body("b", 0.0, 0.01, 20, 7800.0, 200e9, 0.3, velocity=0 * v0)
+        sim = Simulation([a, b], [Contact("a", "b", 1e16)])
+        sim.advance_to(2e-6)
+        return sim.v.copy()
+
+    assert np.allclose(final(10), final(10.0), rtol=1e-12, atol=1e-12)
+    assert not math.isnan(final(10.0)[0])
