@@ -218,9 +218,12 @@ def load_scene(path) -> Scene:
 
 def packaged_scene_text(name: str = "paper") -> str:
     """The text of a scene shipped with the package (``macro/scenes/<name>.toml``)."""
-    res = resources.files("macro.scenes").joinpath(f"{name}.toml")
+    folder = resources.files("macro.scenes")
+    res = folder.joinpath(f"{name}.toml")
     if not res.is_file():
-        raise ValueError(f"packaged scene {name!r} not found")
+        names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+        raise ValueError(f"scene {name!r} is neither a scene file nor a packaged scene; "
+                         f"packaged: {', '.join(names)}")
     return res.read_text()
 
 

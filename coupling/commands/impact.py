@@ -10,7 +10,8 @@ import numpy as np
 
 def add_arguments(parser):
     parser.add_argument("scene", nargs="?", default=None,
-                        help="scene TOML file (default: the paper's scene, 130 m/s)")
+                        help="scene TOML file, or a packaged scene name (paper, paper_52, "
+                             "paper_beta_c); default: the paper's scene at 130 m/s")
     parser.add_argument("--velocity", type=float, help="impact velocity of the first body [m/s]")
     parser.add_argument("--beta-c", type=float, dest="beta_c",
                         help="lateral relaxation beta_c of the porous bodies (Eq. 65)")
@@ -48,8 +49,13 @@ def run(args) -> int:
         with_changes,
     )
 
-    scene = parse_scene(packaged_scene_text("paper")) if args.scene is None \
-        else load_scene(args.scene)
+    if args.scene is None:
+        scene = parse_scene(packaged_scene_text("paper"))
+    elif not Path(args.scene).exists() and "/" not in args.scene and \
+            not args.scene.endswith(".toml"):
+        scene = parse_scene(packaged_scene_text(args.scene))
+    else:
+        scene = load_scene(args.scene)
     if any(v is not None for v in (args.velocity, args.beta_c, args.elements, args.sigma0,
                                    args.rve)):
         scene = with_changes(scene, velocity=args.velocity, beta_c=args.beta_c,
