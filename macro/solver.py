@@ -27,17 +27,9 @@ from numba import njit
 
 from macro.bodies import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_SPECIMEN
 from macro.eos.elastic import hencky_elastic_stress
+from macro.eos.mie_gruneisen import mie_gruneisen_update
 from macro.specimen import specimen_update
 from macro.viscosity import damped_stable_factor, lew_viscous_stress, viscous_damping_ratio
-
-try:
-    from macro.eos.mie_gruneisen import mie_gruneisen_update
-except ImportError:  # pragma: no cover - until macro/eos/mie_gruneisen.py lands
-
-    @njit(cache=True)
-    def mie_gruneisen_update(params, state, F11, F22, F33):
-        raise NotImplementedError("macro.eos.mie_gruneisen is not available")
-
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
