@@ -40,6 +40,8 @@ def _canonical(obj):
         return [_canonical(v) for v in obj.tolist()]
     if isinstance(obj, bool | str) or obj is None:
         return obj
+    if isinstance(obj, np.bool_):
+        return bool(obj)
     if isinstance(obj, np.integer | int):
         return int(obj)
     if isinstance(obj, np.floating | float):
