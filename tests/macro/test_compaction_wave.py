@@ -28,6 +28,7 @@ needs no penalty contact and is exact (the scheme is Galilean invariant). Wave
 fronts are tracked in reference coordinates X (Lagrangian speeds).
 """
 
+import functools
 import math
 
 import numpy as np
@@ -48,9 +49,10 @@ ELEMENTS = 400  # 40 um elements: the shock is ~4 elements wide
 
 
 # ------------------------------------------------------------------ the prediction
+@functools.cache
 def uniaxial_loading_stress(material, kind=KIND_CH_SIMPLE):
     """S(J) [Pa] (and alpha, eps_p) of monotone uniaxial compression, from the model's
-    static pieces only (no solver, no Algorithm-1 kernel)."""
+    static pieces only (no solver, no Algorithm-1 kernel). Cached per material."""
     law = material.crush_params()
     v_s0, a0, Q, q = material.v_s0, material.alpha0, material.Q, material.q
     v0 = a0 * v_s0
@@ -114,6 +116,9 @@ def _merge_collinear(x, y, rtol=1e-4):
     return x[keep], y[keep]
 
 
+_GRIDS = {}  # (S, eps_max, eps_yield, n) -> (eps, S(eps)): the curve is sampled once
+
+
 class WaveStructure:
     """The piston-driven wave structure predicted from S(eps) for piston speed u_p.
 
@@ -123,11 +128,14 @@ class WaveStructure:
     """
 
     def __init__(self, S, rho0, u_p, eps_max=0.32, eps_yield=None, n=1200):
-        grid = [np.geomspace(1e-6, 0.02, 300), np.linspace(0.02, eps_max, n)]
-        if eps_yield is not None:
-            grid.append([eps_yield])
-        eps = np.unique(np.concatenate([[0.0], *grid]))
-        Sv = np.array([0.0] + [S(1.0 - e)[0] for e in eps[1:]])
+        key = (S, eps_max, eps_yield, n)
+        if key not in _GRIDS:
+            grid = [np.geomspace(1e-6, 0.02, 300), np.linspace(0.02, eps_max, n)]
+            if eps_yield is not None:
+                grid.append([eps_yield])
+            eps = np.unique(np.concatenate([[0.0], *grid]))
+            _GRIDS[key] = eps, np.array([0.0] + [S(1.0 - e)[0] for e in eps[1:]])
+        eps, Sv = _GRIDS[key]
         self.rho0 = rho0
 
         def structure(ef):
@@ -182,8 +190,11 @@ def piston_run(material, u_p, t_end, n_frames=40, elements=ELEMENTS, length=LENG
     return Xc, frames
 
 
-def front_position(Xc, S, level):
-    """Reference position X [m] of the foremost crossing of S = level (wave moving to -X)."""
+def front_position(Xc, S, level, towards=-1):
+    """Reference position X [m] of the foremost crossing of S = level, for a wave moving
+    to -X (``towards=-1``) or to +X (``towards=+1``)."""
+    if towards > 0:
+        return -front_position(-Xc[::-1], S[::-1], level)
     above = S >= level
     if not above.any():
         return math.nan
@@ -193,13 +204,13 @@ def front_position(Xc, S, level):
     return Xc[i - 1] + (level - S[i - 1]) / (S[i] - S[i - 1]) * (Xc[i] - Xc[i - 1])
 
 
-def front_speed(Xc, frames, level, t_lo, t_hi):
+def front_speed(Xc, frames, level, t_lo, t_hi, towards=-1):
     """Lagrangian speed [m/s] of the level crossing: linear fit of X(t) on [t_lo, t_hi]."""
     ts = np.array([f[0] for f in frames])
-    xs = np.array([front_position(Xc, f[1], level) for f in frames])
+    xs = np.array([front_position(Xc, f[1], level, towards) for f in frames])
     ok = (ts >= t_lo) & (ts <= t_hi) & np.isfinite(xs)
     assert ok.sum() >= 6, "too few frames to fit a front speed"
-    return -np.polyfit(ts[ok], xs[ok], 1)[0]
+    return towards * np.polyfit(ts[ok], xs[ok], 1)[0]
 
 
 def plateau(Xc, frame, x_lo, x_hi):
@@ -252,6 +263,38 @@ def test_single_compaction_shock_without_strength(nial):
     assert J_f == pytest.approx(1.0 - w.eps_f, rel=0.01)
     assert a_f == pytest.approx(w.alpha_f, rel=0.01)
     assert abs(v_f) < 0.01 * 300.0  # at rest with the piston
+
+
+def test_heavy_elastic_piston_through_the_penalty_contact_gives_the_same_shock(nial):
+    """The brief's piston: a very heavy, stiff elastic body (rho = 1e9 kg/m3, c = 5 km/s,
+    10 mm: it loses 3e-6 of its speed over the run) at 300 m/s on the specimen at rest
+    through the paper's K2 = 1e14 N/m3 contact (a steady 8 um gap, no effect on speeds).
+    Same shock as the rigid wall (J2 off), now in the laboratory frame."""
+    from macro.bodies import elastic_body
+    from macro.scene import K2_DEFAULT
+    from macro.solver import Contact
+
+    m = nial.with_overrides(sigma_0=SIGMA0_OFF)
+    S, _ = uniaxial_loading_stress(m)
+    w = WaveStructure(S, m.rho0, 300.0)
+    U = w.shocks[0][0]
+    rho_p, c_p, L_p = 1e9, 5000.0, 0.01
+    piston = elastic_body("piston", -L_p, L_p, 10, rho_p, rho_p * c_p**2, 0.0, velocity=300.0)
+    body = specimen_body("specimen", 0.0, LENGTH, ELEMENTS, m)
+    sim = Simulation([piston, body], [Contact("piston", "specimen", K2_DEFAULT)])
+    Xc = 0.5 * (body.X[1:] + body.X[:-1])
+    t_end = 0.85 * LENGTH / U
+    frames = []
+    for t in np.linspace(0.0, t_end, 41)[1:]:
+        sim.advance_to(t)
+        v = sim.v[sim.body_nodes(1)]
+        frames.append((sim.t, -sim.field(1, "stress_xx"), None, None, 0.5 * (v[1:] + v[:-1])))
+    assert sim.v[0] == pytest.approx(300.0, rel=1e-3)
+    U_meas = front_speed(Xc, frames, 0.5 * w.S_f, 0.25 * t_end, t_end, towards=+1)
+    assert U_meas == pytest.approx(U, rel=0.02)
+    behind = (Xc > 0.1 * U * t_end) & (Xc < 0.75 * U * t_end)
+    assert np.median(frames[-1][1][behind]) == pytest.approx(w.S_f, rel=0.02)
+    assert np.median(frames[-1][4][behind]) == pytest.approx(300.0, rel=0.01)
 
 
 @pytest.mark.parametrize("u_p", [50.0, 150.0])
