@@ -63,13 +63,20 @@ def run(args) -> int:
     sim, laws = build_simulation(scene, law_resolver=_law_resolver)
     t_end = scene.run["t_end"]
     wall = time.perf_counter()
-    with ResultsWriter(args.out, sim, scene_text=scene.text, law=laws) as writer:
-        with progress(total=t_end * 1e6, desc="impact", unit="us") as bar:
-            class _P:
-                def update(self, dt):
-                    bar.update(dt * 1e6)
+    try:
+        with ResultsWriter(args.out, sim, scene_text=scene.text, law=laws) as writer:
+            with progress(total=t_end * 1e6, desc="impact", unit="us") as bar:
+                class _P:
+                    def update(self, dt):
+                        bar.update(dt * 1e6)
 
-            sim.run(t_end, scene.run["output_interval"], writer=writer, progress=_P())
+                sim.run(t_end, scene.run["output_interval"], writer=writer, progress=_P())
+    except FloatingPointError as exc:
+        import sys
+
+        print(f"rve impact: run failed: {exc}; frames so far are in {args.out}",
+              file=sys.stderr)
+        return 1
     wall = time.perf_counter() - wall
     res = read_results(args.out)
     parts = [f"wall {wall:.2f} s", f"{sim.steps} steps"]

@@ -82,3 +82,18 @@ def test_impact_with_a_law_file_matches_the_builtin_ch(tmp_path, capsys):
     a, b = read_results(tmp_path / "a.h5"), read_results(tmp_path / "b.h5")
     assert b.law["specimen"]["file"] == str(law)
     assert np.array_equal(a.bodies["specimen"].x, b.bodies["specimen"].x)
+
+
+def test_impact_failure_exits_1_and_keeps_the_frames(tmp_path, capsys):
+    """An absurd Gruneisen parameter (1e6) makes the plunger's energy update singular
+    at the first compression; the command says where in one line (exit 1) and the file
+    keeps the frames written so far with a failed status."""
+    scene = tmp_path / "bad_gamma.toml"
+    scene.write_text(SCENE.replace('material = "steel_304"',
+                                   'material = "steel_304"\nGamma0 = 1e6'))
+    out = tmp_path / "f.h5"
+    rc = main(["impact", str(scene), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 1 and "body 'plunger'" in err and err.count("\n") == 1
+    res = read_results(out)
+    assert res.status.startswith("failed: ") and res.time.size >= 1
