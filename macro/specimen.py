@@ -209,3 +209,47 @@ def specimen_body(name, x_start, length, elements, material, law=None, heating="
                                                          mode=mode)
     return Body(name=name, X=X, rho0=float(rho0), kind=MAT_SPECIMEN, params=params,
                 state0=state0, state_fields=fields, **kw)
+
+
+def specimen_update_reference(params, state, F11, F22, F33, dt):
+    """Plain-Python twin of :func:`specimen_update` (same signature and state layout),
+    composed of the reference twins of the porosity, J2 and heating kernels and the
+    Eq. 15 shear modulus written out here."""
+    from macro.porosity import porosity_update_reference
+    from macro.strength import j2_update_reference
+    from macro.thermal import (
+        plastic_heating_increment_reference,
+        shock_heating_increment_reference,
+    )
+
+    J = F11 * F22 * F33
+    e0, l0, j0 = int(params[SP_EOS_OFF]), int(params[SP_LAW_OFF]), int(params[SP_J2_OFF])
+    ep = params[e0:e0 + int(params[SP_EOS_N])]
+    law = params[l0:l0 + int(params[SP_LAW_N])]
+    j2p = params[j0:j0 + int(params[SP_J2_N])]
+    ns = int(params[SP_J2_STATE])
+    por, j2s = state[:ns], state[ns:]
+    alpha_n = float(por[_por.ST_ALPHA])
+    p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
+    if not (math.isfinite(p) and math.isfinite(K_t)):
+        return math.nan, math.nan, math.nan, math.nan
+    alpha = float(por[_por.ST_ALPHA])
+    phi = max(1.0 - 1.0 / alpha, 0.0)
+    nu_s = params[SP_NU_S]
+    b_g = (11.0 - 19.0 * nu_s) / (4.0 * (1.0 + nu_s))
+    mu = params[SP_MU_S] * (1.0 - phi) ** 2 / (1.0 + b_g * phi)
+    d11, d22, d33 = j2_update_reference(j2p, j2s, F11, F22, F33, dt, mu)
+    rho0 = params[SP_RHO0]
+    c = math.sqrt((max(K_t, 0.0) + 4.0 / 3.0 * mu) / (rho0 / J))
+    flags = int(params[SP_FLAGS])
+    if flags:
+        itp, its = int(params[SP_TP]), int(params[SP_TS])
+        T_n = params[SP_T0] + state[itp] + state[its]
+        if flags & HEAT_PLASTIC:
+            state[itp] += plastic_heating_increment_reference(
+                j2s[J2_G_N], j2s[J2_G], j2s[J2_EPS_P_RATE], dt, rho0, params[SP_CP])
+        if flags & HEAT_SHOCK and (alpha < alpha_n or por[_por.ST_DENSE] != 0.0):
+            state[its] += shock_heating_increment_reference(
+                por[_por.ST_VS], por[_por.ST_VSMIN_PREV], T_n, ep[_por.EP_V0],
+                ep[_por.EP_VS0], ep[_por.EP_Q], ep[_por.EP_QEXP], params[SP_CP])
+    return -p + d11, -p + d22, -p + d33, c

@@ -63,3 +63,28 @@ def test_shock_heating_only_where_pores_collapse():
     assert collapsed.any() and (~collapsed).any()
     assert np.mean(dT[collapsed]) > 1.0  # kelvin: pore collapse heats
     assert np.all(dT[~collapsed] == 0.0)  # alpha never decreases: these never collapsed
+
+
+@pytest.mark.parametrize("rve,heating", [("ch", "all"), ("ch_full", "plastic"), ("dense", "off")])
+def test_specimen_update_matches_its_reference_twin(rve, heating):
+    """Load, unload and reload one element (J: 1 -> 0.75 -> 0.8 -> 0.7, beta_c = 0.2)."""
+    from macro.specimen import specimen_params_state, specimen_update, specimen_update_reference
+
+    kind, params, _ = resolve_law(rve, NIAL)
+    prm, st0, _, _ = specimen_params_state(NIAL, (kind, params), heating, 1)
+    Js = np.concatenate([np.linspace(1.0, 0.75, 120), np.linspace(0.75, 0.8, 30),
+                         np.linspace(0.8, 0.7, 60)])
+    if rve == "dense":
+        Js = 1.0 - 0.1 * (1.0 - Js)
+    a, b = st0[0].copy(), st0[0].copy()
+    beta = 0.2
+    for J in Js[1:]:
+        D = J - 1.0  # F11 = 1 + D, F22 = 1 - beta D
+        F11, F22 = 1.0 + D, 1.0 - beta * D
+        ra = specimen_update(prm, a, F11, F22, 1.0, 1e-8)
+        rb = specimen_update_reference(prm, b, F11, F22, 1.0, 1e-8)
+        assert np.allclose(ra, rb, rtol=1e-7, atol=1e-2)
+    keep = np.arange(a.size) != por.ST_ITER  # iteration counts differ by design
+    assert np.allclose(a[keep], b[keep], rtol=1e-7, atol=1e-12)
+    if rve != "dense":
+        assert a[por.ST_ALPHA] < NIAL.alpha0 - 0.05  # the path really crushed pores
