@@ -182,6 +182,27 @@ def test_compression_beyond_the_hugoniot_pole_stops_naming_body_and_element():
         sim.advance_to(1e-6)
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # low_pressure_fix's scan
+def test_eq12_has_no_compressive_branch_below_the_tmd_limit():
+    """The pole of Eq. 12, 2 v_s = gamma (v0 - v_s), reaches v_s0 when gamma0 (alpha0 - 1)
+    = 2: TMD_min = 1 / (1 + 2 / gamma0) = 44.9 % for Table 1. Above it the pole is inside
+    (v_s < v_s0) and the fix is active; below it there is no compressive Hugoniot, and a
+    run stops with an exception naming the specimen (not a silent NaN). The map's 50 %
+    is above the limit."""
+    from macro.eos.born_meyer import dugdale_macdonald_gamma
+    from macro.eos.porous_hugoniot import hugoniot_vs_limit
+
+    m = get_material("nial_30_70")
+    g0 = dugdale_macdonald_gamma(m.v_s0, m.v_s0, m.q)
+    tmd_min = 1.0 / (1.0 + 2.0 / g0)
+    assert 0.44 < tmd_min < 0.46
+    for tmd, inside in ((tmd_min + 0.01, True), (tmd_min - 0.01, False)):
+        v_lim = hugoniot_vs_limit(m.v_s0, 1.0 / tmd, m.q)
+        assert (v_lim < m.v_s0 * (1 - 1e-6)) == inside
+    with pytest.raises((ValueError, FloatingPointError), match="specimen|alpha0|tmd"):
+        run(tmd=0.40)
+
+
 # ------------------------------------------------------------------ a bug, pinned
 @pytest.mark.xfail(strict=True, reason=(
     "macro/solver.py Simulation._assemble: self.v = np.concatenate([np.full(b.X.size, "
