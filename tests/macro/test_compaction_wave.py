@@ -333,9 +333,15 @@ def test_elastic_precursor_then_compaction_shock(nial):
     w = WaveStructure(S, m.rho0, 300.0, eps_yield=_yield_strain(m))
     assert len(w.shocks) == 2
     c_e, _, S_hel, _, eps_hel = w.shocks[0]
-    U, S_a, S_b, _, _ = w.shocks[1]
+    U, S_a, S_b, eps_a, _ = w.shocks[1]
     assert eps_hel == pytest.approx(_yield_strain(m), rel=1e-9)
     assert S_b == pytest.approx(w.S_f, rel=1e-12)
+    # a fan from the yield point up to eps_a, then the shock: its Rayleigh line is tangent
+    # to S at its foot (the slope of S there, by central differences, is rho0 U^2)
+    h = 1e-5
+    dS = (S(1.0 - eps_a - h)[0] - S(1.0 - eps_a + h)[0]) / (2.0 * h)
+    assert dS == pytest.approx(m.rho0 * U**2, rel=0.02)
+    assert eps_a > 3.0 * eps_hel and S_a > S_hel
     t_pre = 0.9 * LENGTH / c_e  # the precursor reaches the free end at LENGTH / c_e
     t_meet = 2.0 * LENGTH / (c_e + U)  # its release meets the compaction shock
     t_end = 0.9 * t_meet
