@@ -41,6 +41,9 @@ SWEEPS = {
     "rve": ["ch", "ch_full", "dense"],
 }
 QUICK = {k: [v[0], v[-1]] for k, v in SWEEPS.items()}
+BEYOND = [{"tmd": 0.40}, {"tmd": 1.0}, {"velocity": 3000.0}, {"elements": 1},
+          {"stiffness": 1e9}, {"beta_c": 1.0}, {"sigma_0": 1e11}]
+"""Cases outside the map: where (and how clearly) the model or the solver gives up."""
 
 SCENE = """
 [run]
@@ -161,6 +164,18 @@ Wall times on a shared 2-core machine (indicative only).
 """
 
 
+BEYOND_TEXT = """
+## Beyond the map
+
+Where the model or the solver gives up, and how. TMD 40 %: below TMD_min = 1/(1 + 2/gamma0)
+= 44.9 % the pole of Eq. 12 (2 v_s = gamma (v0 - v_s)) lies above v_s0, so the porous
+Hugoniot has no compressive branch (docs/model/verification.md). TMD 100 % with the
+Carroll-Holt law: refused (alpha0 must exceed 1; use rve = "dense"). The others are
+outside the brief's ranges but inside what the validation accepts.
+
+"""
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="only the ends of each range")
@@ -177,13 +192,18 @@ def main(argv=None):
                 continue
             rows.append(run_case({key: v}))
             print(rows[-1], flush=True)
+    beyond = []
+    for case in BEYOND:
+        beyond.append(run_case(case))
+        print(beyond[-1], flush=True)
     base = ", ".join(f"{k} = {v}" for k, v in BASELINE.items() if v is not None)
     text = HEADER.format(t_end_us=T_END * 1e6, out_us=OUTPUT * 1e6, baseline=base)
     text += table(rows) + "\n"
-    bad = [r for r in rows if r["outcome"] == "SILENT NaN"]
+    bad = [r for r in rows + beyond if r["outcome"] == "SILENT NaN"]
     text += (f"\n{len(rows)} cases: {sum(r['outcome'] == 'complete' for r in rows)} complete, "
              f"{sum(r['outcome'].startswith('stopped') for r in rows)} stopped with a "
-             f"diagnostic, {len(bad)} silent NaN.\n")
+             f"diagnostic, {sum(r['outcome'] == 'SILENT NaN' for r in rows)} silent NaN.\n")
+    text += BEYOND_TEXT + table(beyond) + "\n"
     Path(args.out).write_text(text)
     print(f"wrote {args.out}")
     return 1 if bad else 0
