@@ -124,7 +124,7 @@ class WaveStructure:
 
     ``shocks``: list of (U [m/s], S_ahead, S_behind [Pa], eps_ahead, eps_behind) from
     the front backwards; ``eps_f``, ``S_f``, ``alpha_f`` the state behind all waves;
-    ``majorant(eps)`` the envelope H, ``speed(eps)`` sqrt(H'/rho0).
+    ``hx``, ``hy`` the vertices of the envelope H; ``speed_at_level(S)`` sqrt(H'/rho0).
     """
 
     def __init__(self, S, rho0, u_p, eps_max=0.32, eps_yield=None, n=1200):
