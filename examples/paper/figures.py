@@ -31,14 +31,18 @@ BETA_RELAXED = 0.375
 QUICK_MESH = {"projectile": 32, "plunger": 8, "specimen": 40}
 
 
-def paper_scenes(quick=False) -> dict:
-    """{(velocity [m/s], beta_c, sigma_0 [Pa]): Scene} of every run the figures need."""
+def paper_scenes(quick=False, t_end=None) -> dict:
+    """{(velocity [m/s], beta_c, sigma_0 [Pa]): Scene} of every run the figures need
+    (``t_end`` [s]: shorter runs, for smoke tests)."""
     from coupling.runs import with_mesh
     from macro.scene import packaged_scene_text, parse_scene, with_changes
 
     base = parse_scene(packaged_scene_text("paper"))
     if quick:
         base = with_mesh(base, QUICK_MESH, output_interval=1e-6)
+    if t_end is not None:
+        base = with_mesh(base, t_end=t_end, output_interval=min(base.run["output_interval"],
+                                                                t_end / 10))
     keys = set()
     keys |= {(v, 0.0, 90e6) for v in VELOCITIES + EXTRA_VELOCITIES}
     keys |= {(v, BETA_RELAXED, 90e6) for v in VELOCITIES}
@@ -54,7 +58,7 @@ def _fmt(x, nd=3):
     return f"{x:.{nd}g}" if isinstance(x, float) else str(x)
 
 
-def make_figures(out, quick=False, workers=1, cache=None, progress=True) -> dict:
+def make_figures(out, quick=False, workers=1, cache=None, progress=True, t_end=None) -> dict:
     """Run (or reuse) all scenes, write the figures, numbers.json and figures.md into
     ``out``; return the numbers (dict by figure) with ``wall_s`` timings."""
     from coupling import plots
@@ -65,7 +69,7 @@ def make_figures(out, quick=False, workers=1, cache=None, progress=True) -> dict
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     cache = Path(cache) if cache else out / "runs"
-    scenes = paper_scenes(quick)
+    scenes = paper_scenes(quick, t_end)
     keys = list(scenes)
     t0 = time.perf_counter()
     with bar(total=len(keys), desc="paper runs", unit="run") as pb:
@@ -230,10 +234,15 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="coarse meshes (CI)")
     ap.add_argument("--workers", type=int, default=1, help="parallel runs [1]")
     ap.add_argument("--cache", default=None, help="run cache folder [OUT/runs]")
+    ap.add_argument("--t-end-us", type=float, default=None, dest="t_end_us",
+                    help="shorter runs [us] (smoke tests; default the scene's 150 us)")
     a = ap.parse_args(argv)
     if a.workers < 1:
         raise SystemExit(f"--workers = {a.workers} is out of range; allowed >= 1")
-    n = make_figures(a.out, quick=a.quick, workers=a.workers, cache=a.cache)
+    if a.t_end_us is not None and not a.t_end_us > 0:
+        raise SystemExit(f"--t-end-us = {a.t_end_us} is out of range; allowed > 0")
+    n = make_figures(a.out, quick=a.quick, workers=a.workers, cache=a.cache,
+                     t_end=None if a.t_end_us is None else a.t_end_us / 1e6)
     print(f"figures.py: {n['wall_s']['n_runs']} runs in {n['wall_s']['runs']:.1f} s, "
           f"plots {n['wall_s']['plots']:.1f} s -> {a.out}/figures.md")
     if n["failed_runs"] or n["figure_errors"]:

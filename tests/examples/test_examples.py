@@ -56,3 +56,31 @@ def test_paper_figures_scenes_are_distinct_runs():
         assert sc.bodies[0]["velocity"] == v
         assert sc.body("specimen")["beta_c"] == b
         assert sc.body("specimen")["material_obj"].sigma_0 == s0
+
+
+def test_paper_figures_end_to_end_and_cached(tmp_path, monkeypatch):
+    """figures.py --quick on 25 us runs: every figure drawn; then all runs are cached."""
+    import json
+
+    from macro import solver
+
+    mod = load("paper/figures.py")
+    assert mod.main(["--out", str(tmp_path), "--quick", "--t-end-us", "25"]) == 0
+    for fig in ("18", "19", "20", "21", "22", "24", "25", "26", "27", "31", "35", "36",
+                "37", "38", "39", "40"):
+        assert (tmp_path / f"fig{fig}.png").stat().st_size > 5000
+        assert f"[Fig. {fig}](fig{fig}.png)" in (tmp_path / "figures.md").read_text() \
+            or fig in ("37", "38")  # drawn, not tabulated
+    nums = json.loads((tmp_path / "numbers.json").read_text())
+    assert nums["19"]["total_start"] == pytest.approx(1.0)
+    assert nums["failed_runs"] == [] and nums["figure_errors"] == {}
+
+    def boom(*a, **k):
+        raise AssertionError("solver ran again")
+
+    monkeypatch.setattr(solver.Simulation, "run", boom)
+    from coupling.runs import run_many
+
+    scenes = mod.paper_scenes(quick=True, t_end=25e-6)
+    paths = run_many(list(scenes.values()), tmp_path / "runs")
+    assert len(set(paths)) == len(scenes)
