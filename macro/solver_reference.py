@@ -1,24 +1,44 @@
 """NumPy reference twin of the solver kernels in ``macro.solver`` (same signatures).
 
 Vectorised over nodes, elements and contacts per step; the per-element material update
-is the plain-Python body of ``macro.solver.material_update`` (its ``py_func``). Used by
-the tests (numba path equals this to round-off) and by the benchmark for the ratio.
+dispatches to plain-Python code: the reference twins ``hencky_elastic_stress_reference``
+and ``specimen_update_reference``, and the Python body (``py_func``) of
+``mie_gruneisen_update`` (its own twin ``mie_gruneisen_update_reference`` integrates the
+energy differently and agrees only to ~1e-4, which is tested in its own module). Used by the
+tests (the numba path equals this to round-off) and by the benchmark for the ratio.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from macro.bodies import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_SPECIMEN
+from macro.eos.elastic import hencky_elastic_stress_reference
+from macro.eos.mie_gruneisen import mie_gruneisen_update
 from macro.solver import (
     STATUS_DT_UNSTABLE,
     STATUS_DT_VANISHED,
     STATUS_INVERTED,
     STATUS_NONFINITE,
     STATUS_OK,
-    material_update,
+    hencky_wave_speed,
 )
+from macro.specimen import specimen_update_reference
 
-_material = getattr(material_update, "py_func", material_update)  # plain Python body
+_hencky_c = getattr(hencky_wave_speed, "py_func", hencky_wave_speed)
+_mie_gruneisen = getattr(mie_gruneisen_update, "py_func", mie_gruneisen_update)
+
+
+def _material(kind, params, state, rho0, F11, F22, F33, dt):
+    """Reference twin of macro.solver.material_update."""
+    if kind == MAT_ELASTIC:
+        s11, s22, s33 = hencky_elastic_stress_reference(params[0], params[1], F11, F22, F33)
+        return s11, s22, s33, _hencky_c(params[0], params[1], rho0, F11, F22, F33, s11)
+    if kind == MAT_MIE_GRUNEISEN:
+        return _mie_gruneisen(params, state, F11, F22, F33)
+    if kind == MAT_SPECIMEN:
+        return specimen_update_reference(params, state, F11, F22, F33, dt)
+    return np.nan, np.nan, np.nan, np.nan
 
 
 def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_rho0,

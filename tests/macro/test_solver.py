@@ -129,17 +129,28 @@ def test_nonfinite_velocity_is_reported_at_its_element():
 
 
 def test_numba_equals_reference_on_the_paper_scene_short_run():
-    from macro.scene import build_simulation, packaged_scene_text, parse_scene, with_changes
+    """Coarse paper scene for 10 us (the wave has crushed the specimen's first elements):
+    the compiled kernels against the plain-Python path of macro/solver_reference.py."""
+    from macro.scene import build_simulation, packaged_scene_text, parse_scene, scene_to_toml
 
-    scene = with_changes(parse_scene(packaged_scene_text("paper")), elements=20)
-    sims = [build_simulation(scene, backend=b)[0] for b in ("numba", "reference")]
+    text = (scene_to_toml(parse_scene(packaged_scene_text("paper")))
+            .replace("elements = 320", "elements = 40").replace("elements = 63", "elements = 8")
+            .replace("elements = 200", "elements = 10").replace("velocity = 130.0",
+                                                                "velocity = 1000.0"))
+    sims = [build_simulation(parse_scene(text), backend=b)[0] for b in ("numba", "reference")]
     for s in sims:
-        for i, b in enumerate(s.bodies):
-            s.body_visc[i] = b.viscosity
-        s.advance_to(2e-6)
+        s.advance_to(10e-6)
     a, b = sims
     assert a.steps == b.steps
-    assert np.allclose(a.x, b.x, rtol=0, atol=1e-15)
-    assert np.allclose(a.v, b.v, rtol=1e-12, atol=1e-12)
-    assert np.allclose(a.sig, b.sig, rtol=1e-10, atol=1e-3)
-    assert np.allclose(a.state, b.state, rtol=1e-12, atol=1e-12)
+    sp = a.body_elements(2)
+    assert np.min(a.field(2, "alpha")) < 1.0 / 0.7 - 0.01  # pores have collapsed
+    # the specimen's reference twin solves Algorithm 1 with brentq (the kernel: Illinois)
+    # and the compiled maths may round differently: agreement to round-off, not bitwise
+    assert np.allclose(a.x, b.x, rtol=0, atol=1e-12)
+    assert np.allclose(a.v, b.v, rtol=1e-7, atol=1e-7)
+    assert np.allclose(a.sig, b.sig, rtol=1e-6, atol=10.0)
+    from macro.porosity import ST_ITER
+
+    cols = np.arange(a.state.shape[1]) != ST_ITER  # solver iteration counts differ by design
+    assert np.allclose(a.state[sp][:, cols], b.state[sp][:, cols], rtol=1e-6, atol=1e-9)
+    assert np.allclose(a.w_el, b.w_el, rtol=1e-7, atol=1e-6)
