@@ -256,6 +256,12 @@ def test_single_compaction_shock_without_strength(nial):
     Xc, frames = piston_run(m, 300.0, t_end)
     U_meas = front_speed(Xc, frames, 0.5 * w.S_f, 0.25 * t_end, t_end)
     assert U_meas == pytest.approx(U, rel=0.02)
+    # no separate wave on the Eq. 30 branch: its foot (S = 0.1 S_f < p*) keeps pace with
+    # the shock instead of running ahead at U* (12 % slower)
+    _, fix = uniaxial_loading_stress(m)
+    assert 0.1 * w.S_f < fix.p_star and U > 1.1 * fix.us_star
+    U_foot = front_speed(Xc, frames, 0.1 * w.S_f, 0.25 * t_end, t_end)
+    assert U_foot == pytest.approx(U, rel=0.02)
     x_front = LENGTH - U * t_end
     S_f, J_f, a_f, v_f = plateau(Xc, frames[-1], x_front + 0.25 * (LENGTH - x_front),
                                  LENGTH - 0.1 * (LENGTH - x_front))
