@@ -114,6 +114,10 @@ def contact_onset(res, frac=1e-3) -> float:
     fmax = float(f.max())
     if not fmax > 0.0:
         return float("nan")
+    if not (0.0 <= frac < 1.0):
+        raise ValueError(f"frac = {frac} is out of range; allowed 0 <= frac < 1")
+    if frac == 0.0:  # the literal "first nonzero force": the first such frame
+        return float(res.time[int(np.argmax(f > 0.0))])
     thr = frac * fmax
     k = int(np.argmax(f >= thr))
     if k == 0:

@@ -127,6 +127,8 @@ def test_fig_25_profiles(runs, tmp_path):
     # t_c: the contact force is at 0.1 % of its peak there (linear in time between frames)
     F = r.contacts["plunger__specimen"]
     assert np.interp(tc, r.time, F) == pytest.approx(1e-3 * F.max(), rel=1e-9)
+    t_first = plots.contact_onset(r, frac=0.0)  # the first frame with a nonzero force
+    assert t_first <= tc and F[np.searchsorted(r.time, t_first) - 1] == 0.0
     np.testing.assert_allclose(out["times_us"], [10.0, 20.0, 40.0], atol=0.5 + 1e-9)
     assert out["mean_porosity"][0] == pytest.approx(0.3, abs=1e-12)  # before p_crit
     assert out["mean_porosity"][-1] < 0.3
