@@ -219,3 +219,24 @@ def test_integer_initial_velocity_runs_like_the_float_one():
 
     assert np.allclose(final(10), final(10.0), rtol=1e-12, atol=1e-12)
     assert not math.isnan(final(10.0)[0])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "macro/solver.py Simulation._initialize: dt_next = dt_safety x the stable step of the "
+    "body at rest, blind to the initial velocity jump at a fixed node; at 2 km/s into 50 % "
+    "TMD that first step (63 ns) compresses the last element by v dt / l0 = 63 % and the run "
+    "stops at step 1 (beyond the pole of Eq. 12), while dt = 2 ns or dt_safety = 0.2 run "
+    "through. Fix: cap the first step by a strain increment, e.g. dt <= 0.05 l0 / |v_i+1 - v_i|."))
+def test_anvil_impact_at_2_km_s_runs_with_the_default_step():
+    m = get_material("nial_30_70").with_overrides(tmd=0.5)
+
+    def sim(**kw):
+        body = specimen_body("specimen", 0.0, 0.004, 20, m, velocity=2000.0, fixed_end="back")
+        return Simulation([body], **kw)
+
+    ref = sim(dt=2e-9)
+    ref.advance_to(1e-6)  # the same physics with a small fixed step runs through
+    assert np.all(np.isfinite(ref.sig))
+    s = sim()
+    s.advance_to(1e-6)
+    assert np.allclose(s.field(0, "alpha"), ref.field(0, "alpha"), atol=0.02)
