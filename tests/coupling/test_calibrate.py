@@ -99,7 +99,7 @@ def test_first_contact_is_the_plunger_transit_and_offset_shifts_time(paper):
     d = 1.5e-6
     u1, _ = simulate_history(scene, t + d, contact_fraction=0.1)
     u2, _ = simulate_history(scene, t, time_offset_s=d, contact_fraction=0.1)
-    np.testing.assert_array_equal(u1, u2)
+    np.testing.assert_allclose(u1, u2, rtol=1e-9)  # (tc + t) + d vs tc + (t + d)
     with pytest.raises(ValueError, match="t_end"):
         simulate_history(scene, t + 14e-6)
 
