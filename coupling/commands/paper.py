@@ -77,24 +77,18 @@ def _say(msg):
 
 
 def base_scene(cfg: PaperConfig):
-    """The packaged paper scene with the config's meshes."""
-    from macro.scene import Scene, packaged_scene_text, parse_scene, scene_to_toml
+    """The packaged paper scene with the config's meshes and t_end (coupling.runs.with_mesh)."""
+    from coupling.runs import with_mesh
+    from macro.scene import packaged_scene_text, parse_scene
 
     scene = parse_scene(packaged_scene_text("paper"))
     if cfg.elements is None and cfg.t_end is None:
         return scene
-    bodies = [dict(b) for b in scene.bodies]
-    if cfg.elements is not None:
-        if len(bodies) != len(cfg.elements):
-            raise ValueError(f"elements = {cfg.elements}; the paper scene has {len(bodies)} "
-                             "bodies")
-        for b, n in zip(bodies, cfg.elements, strict=True):
-            b["elements"] = int(n)
-    run = dict(scene.run)
-    if cfg.t_end is not None:
-        run["t_end"] = float(cfg.t_end)
-    return parse_scene(scene_to_toml(Scene(text="", run=run, bodies=tuple(bodies),
-                                           contacts=scene.contacts)))
+    names = [b["name"] for b in scene.bodies]
+    if cfg.elements is not None and len(names) != len(cfg.elements):
+        raise ValueError(f"elements = {cfg.elements}; the paper scene has {len(names)} bodies")
+    elements = None if cfg.elements is None else dict(zip(names, cfg.elements, strict=True))
+    return with_mesh(scene, elements=elements, t_end=cfg.t_end)
 
 
 def run_plan(cfg: PaperConfig, bcc_file: str, lammps_file: str | None = None) -> dict:
