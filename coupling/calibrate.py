@@ -282,6 +282,8 @@ class CalibrationResult:
     weighted: bool
     dof: int
     nfev: int
+    solves: int
+    """Model evaluations (each one solve per history), Jacobian ones included."""
     success: bool
     message: str
     t_contact_s: tuple
@@ -315,6 +317,7 @@ class CalibrationResult:
                 "correlation": self.correlation.tolist(),
                 "residual_rms_m": self.residual_rms_m, "reduced_chi2": self.reduced_chi2,
                 "weighted": self.weighted, "dof": self.dof, "nfev": self.nfev,
+                "solves": self.solves,
                 "success": self.success, "message": self.message,
                 "t_contact_s": list(self.t_contact_s)}
 
@@ -328,8 +331,8 @@ class CalibrationResult:
             lines.append(f"| {n} | {v:.6g}{flag} | {e:.3g} | {x0:.6g} | [{lo:.4g}, {hi:.4g}] |")
         chi = "chi2/dof" if self.weighted else "s2 [m2]"
         lines += ["", f"residual rms {self.residual_rms_m:.4g} m, {chi} = "
-                  f"{self.reduced_chi2:.4g} (dof {self.dof}), {self.nfev} solves per "
-                  f"history, {self.message}"]
+                  f"{self.reduced_chi2:.4g} (dof {self.dof}), {self.nfev} residual evaluations, "
+                  f"{self.solves} solves per history, {self.message}"]
         return "\n".join(lines) + "\n"
 
 
@@ -391,6 +394,7 @@ def calibrate(experiments, params: dict, diff_step: float = DEFAULT_DIFF_STEP,
                       for n, v in zip(names, x0, strict=True)])
     tcs = [0.0] * len(exps)
     last = {}
+    count = [0]
 
     def model(x):
         key = tuple(x.tolist())
@@ -403,6 +407,7 @@ def calibrate(experiments, params: dict, diff_step: float = DEFAULT_DIFF_STEP,
                                          e.point_m, e.time_offset_s, contact_fraction,
                                          law_resolver)
             out.append(u)
+        count[0] += 1
         if progress is not None:
             progress.update(1)
         last.clear()
@@ -428,7 +433,7 @@ def calibrate(experiments, params: dict, diff_step: float = DEFAULT_DIFF_STEP,
         names=tuple(names), values=x, stderr=np.sqrt(np.diag(cov)), covariance=cov,
         initial=x0, lower=lo, upper=hi, residual_rms_m=float(np.sqrt(np.mean(raw ** 2))),
         reduced_chi2=s2, weighted=weighted, dof=m - n, nfev=int(res.nfev),
-        success=bool(res.success), message=str(res.message), t_contact_s=tuple(tcs),
+        solves=count[0], success=bool(res.success), message=str(res.message), t_contact_s=tuple(tcs),
         model=tuple(us))
 
 
