@@ -79,6 +79,15 @@ class Body:
         return COMMON_FIELDS + tuple(self.state_fields)
 
     def __post_init__(self):
+        for name in ("rho0", "velocity", "beta_c", "viscosity", "wave_speed0"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float | np.floating
+                                                         | np.integer):
+                raise ValueError(f"body '{self.name}': {name} = {value!r} must be a number")
+            object.__setattr__(self, name, float(value))  # an int would make int arrays
+        object.__setattr__(self, "params", np.ascontiguousarray(self.params, dtype=np.float64))
+        object.__setattr__(self, "state0", np.ascontiguousarray(self.state0, dtype=np.float64))
+        object.__setattr__(self, "X", np.ascontiguousarray(self.X, dtype=np.float64))
         if not (0.0 <= self.beta_c <= 1.0):
             raise ValueError(f"body '{self.name}': beta_c = {self.beta_c} is out of range; "
                              "allowed 0 <= beta_c <= 1")

@@ -31,6 +31,12 @@ from macro.eos.mie_gruneisen import mie_gruneisen_update
 from macro.specimen import specimen_update
 from macro.viscosity import damped_stable_factor, lew_viscous_stress, viscous_damping_ratio
 
+MAX_STRAIN_INCREMENT = 0.02
+"""Largest axial strain increment |dD| per step allowed by the adaptive step: dt <=
+0.02 l0 / |v_{i+1} - v_i|. Not binding in ordinary runs (the wave-speed bound is ~10x
+smaller); it protects the first steps of an impact at a velocity jump (a body moving
+into a fixed end), where the wave-speed bound of the material at rest is blind to it."""
+
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 STATUS_DT_UNSTABLE = 2
@@ -147,6 +153,21 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
 
 
 @njit(cache=True)
+def strain_increment_step(v, elem_node, l0):
+    """dt [s] that keeps every element's strain increment |v_{i+1} - v_i| dt / l0 at
+    MAX_STRAIN_INCREMENT (inf when all elements are at rest)."""
+    rate = 0.0
+    for e in range(l0.size):
+        i = elem_node[e]
+        r = abs(v[i + 1] - v[i]) / l0[e]
+        if r > rate:
+            rate = r
+    if rate > 0.0:
+        return MAX_STRAIN_INCREMENT / rate
+    return np.inf
+
+
+@njit(cache=True)
 def advance(t, t_stop, dt_next, dt_user, safety, x, v, a, f, mass, inv_mass,
             elem_node, elem_body, l0, body_kind, body_params, body_rho0, body_beta_c,
             body_visc, state, F11, P11, sig, c_el, w_el, contact_a, contact_b,
@@ -184,7 +205,7 @@ def advance(t, t_stop, dt_next, dt_user, safety, x, v, a, f, mass, inv_mass,
                 status[0] = STATUS_DT_UNSTABLE
             dt_next = dt_user
         else:
-            dt_next = safety * dt_stable
+            dt_next = min(safety * dt_stable, strain_increment_step(v, elem_node, l0))
     out[0] = t
     out[1] = dt_next
     return steps
@@ -233,7 +254,8 @@ class Simulation:
 
     ``dt`` [s] (optional) fixes the step; it is refused (ValueError) if above the
     stable step at t = 0 and the run stops with FloatingPointError if it becomes
-    unstable later. Otherwise dt = dt_safety x the stable step, updated every step.
+    unstable later. Otherwise dt = dt_safety x the stable step, updated every step, and at most the step of
+    a MAX_STRAIN_INCREMENT strain increment in any element.
     """
 
     def __init__(self, bodies, contacts=(), area=DEFAULT_AREA_M2, dt_safety=DEFAULT_DT_SAFETY,
@@ -278,7 +300,8 @@ class Simulation:
         X = np.concatenate([b.X for b in bodies]).astype(np.float64)
         self.X = X
         self.x = X.copy()
-        self.v = np.concatenate([np.full(b.X.size, b.velocity) for b in bodies])
+        self.v = np.concatenate([np.full(b.X.size, float(b.velocity), dtype=np.float64)
+                                 for b in bodies])
         self.a = np.zeros(n_nodes)
         self.f = np.zeros(n_nodes)
         self.mass = np.concatenate([lumped_masses(b.X, b.rho0) for b in bodies])
@@ -355,7 +378,8 @@ class Simulation:
                                  f"{self.dt_stable:.6g} s (or leave dt unset)")
             self.dt_next = self.dt_user
         else:
-            self.dt_next = self.dt_safety * self.dt_stable
+            cap = float(strain_increment_step(self.v, self.elem_node, self.l0))
+            self.dt_next = min(self.dt_safety * self.dt_stable, cap)
 
     # stepping ------------------------------------------------------------------
     def _locate(self, e):

@@ -16,6 +16,7 @@ from macro.bodies import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_SPECIMEN
 from macro.eos.elastic import hencky_elastic_stress_reference
 from macro.eos.mie_gruneisen import mie_gruneisen_update
 from macro.solver import (
+    MAX_STRAIN_INCREMENT,
     STATUS_DT_UNSTABLE,
     STATUS_DT_VANISHED,
     STATUS_INVERTED,
@@ -138,7 +139,9 @@ def advance(t, t_stop, dt_next, dt_user, safety, x, v, a, f, mass, inv_mass,
                 status[0] = STATUS_DT_UNSTABLE
             dt_next = dt_user
         else:
-            dt_next = safety * dt_stable
+            rate = float(np.max(np.abs(v[elem_node + 1] - v[elem_node]) / l0))
+            cap = MAX_STRAIN_INCREMENT / rate if rate > 0.0 else np.inf
+            dt_next = min(safety * dt_stable, cap)
     out[0] = t
     out[1] = dt_next
     return steps

@@ -154,3 +154,37 @@ def test_numba_equals_reference_on_the_paper_scene_short_run():
     cols = np.arange(a.state.shape[1]) != ST_ITER  # solver iteration counts differ by design
     assert np.allclose(a.state[sp][:, cols], b.state[sp][:, cols], rtol=1e-6, atol=1e-9)
     assert np.allclose(a.w_el, b.w_el, rtol=1e-7, atol=1e-6)
+
+
+def test_integer_inputs_are_coerced_to_float():
+    """Body(velocity=10) must run exactly like velocity=10.0 (no int64 state arrays)."""
+    def final(v0):
+        a = elastic_body("a", -0.01, 0.01, 20, 7800, 200e9, 0.3, velocity=v0)
+        b = elastic_body("b", 0.0, 0.01, 20, 7800, 200e9, 0.3, velocity=0)
+        sim = Simulation([a, b], [Contact("a", "b", 1e16)])
+        sim.advance_to(2e-6)
+        return sim.v.copy()
+
+    assert np.array_equal(final(10), final(10.0))
+
+
+def test_first_step_is_capped_at_a_velocity_jump():
+    """A body moving at 2 km/s into a fixed end: the wave-speed bound of the material at
+    rest does not see the jump; the strain-increment cap (2 % per step) does, and the
+    adaptive run matches a run with a small fixed step."""
+    from macro.materials import get_material
+    from macro.solver import MAX_STRAIN_INCREMENT
+    from macro.specimen import specimen_body
+
+    m = get_material("nial_30_70").with_overrides(tmd=0.5)
+
+    def sim(**kw):
+        body = specimen_body("s", 0.0, 0.004, 20, m, velocity=2000.0, fixed_end="back")
+        return Simulation([body], **kw)
+
+    s = sim()
+    assert s.dt_next <= MAX_STRAIN_INCREMENT * 0.004 / 20 / 2000.0 * (1 + 1e-12)
+    s.advance_to(1e-6)
+    ref = sim(dt=1e-9)
+    ref.advance_to(1e-6)
+    assert np.allclose(s.field(0, "alpha"), ref.field(0, "alpha"), atol=0.02)
