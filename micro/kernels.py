@@ -73,7 +73,7 @@ def pair_force_energy(kind, params, delta, R_i, R_j, mat_i, mat_j):
     return F, U, k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _add_contact(i, j, dx, dy, dz, radii, material, kind, params, forces, stress, info):
     """Add the contact of i with (an image of) j at separation (dx,dy,dz) = x_j - x_i."""
     Ri = radii[i]
@@ -155,49 +155,74 @@ def _forces_images(positions, radii, cell, material, kind, params, forces, stres
                             # each self-image pair once: shift lexicographically positive
                             if a < 0 or (a == 0 and (b < 0 or (b == 0 and c <= 0))):
                                 continue
-                        _add_contact(i, j, bx + a * cell[0], by + b * cell[1],
-                                     bz + c * cell[2], radii, material, kind, params,
+                        dx = bx + a * cell[0]
+                        dy = by + b * cell[1]
+                        dz = bz + c * cell[2]
+                        dij = radii[i] + radii[j]
+                        if dx * dx + dy * dy + dz * dz >= dij * dij:
+                            continue
+                        _add_contact(i, j, dx, dy, dz, radii, material, kind, params,
                                      forces, stress, info)
 
 
 @njit(cache=True)
 def _forces_cells(positions, radii, cell, material, kind, params, forces, stress, info, nc):
-    """Linked-cell list, nc[k] >= 3 cells per side, minimum image."""
+    """Cell list (nc[k] >= 3 cells per side), particles sorted by cell, half-shell stencil.
+
+    Each unordered pair of cells is visited once: the cell itself (pairs j > i) and the
+    13 neighbour offsets that are lexicographically positive; minimum image distances.
+    """
     n = positions.shape[0]
     ncell = nc[0] * nc[1] * nc[2]
-    head = -np.ones(ncell, dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
-    cidx = np.empty((n, 3), dtype=np.int64)
+    cell_of = np.empty(n, dtype=np.int64)
+    count = np.zeros(ncell + 1, dtype=np.int64)
     for i in range(n):
-        for k in range(3):
-            c = int(positions[i, k] / cell[k] * nc[k])
-            if c >= nc[k]:
-                c = nc[k] - 1
-            if c < 0:
-                c = 0
-            cidx[i, k] = c
-        flat = (cidx[i, 0] * nc[1] + cidx[i, 1]) * nc[2] + cidx[i, 2]
-        nxt[i] = head[flat]
-        head[flat] = i
+        c0 = min(max(int(positions[i, 0] / cell[0] * nc[0]), 0), nc[0] - 1)
+        c1 = min(max(int(positions[i, 1] / cell[1] * nc[1]), 0), nc[1] - 1)
+        c2 = min(max(int(positions[i, 2] / cell[2] * nc[2]), 0), nc[2] - 1)
+        flat = (c0 * nc[1] + c1) * nc[2] + c2
+        cell_of[i] = flat
+        count[flat + 1] += 1
+    for c in range(ncell):
+        count[c + 1] += count[c]
+    start = count.copy()
+    order = np.empty(n, dtype=np.int64)
     for i in range(n):
-        for a in range(-1, 2):
-            ca = (cidx[i, 0] + a) % nc[0]
-            for b in range(-1, 2):
-                cb = (cidx[i, 1] + b) % nc[1]
-                for c in range(-1, 2):
-                    cc = (cidx[i, 2] + c) % nc[2]
-                    j = head[(ca * nc[1] + cb) * nc[2] + cc]
-                    while j >= 0:
-                        if j > i:
-                            dx = positions[j, 0] - positions[i, 0]
-                            dy = positions[j, 1] - positions[i, 1]
-                            dz = positions[j, 2] - positions[i, 2]
-                            dx -= cell[0] * round(dx / cell[0])
-                            dy -= cell[1] * round(dy / cell[1])
-                            dz -= cell[2] * round(dz / cell[2])
-                            _add_contact(i, j, dx, dy, dz, radii, material, kind, params,
-                                         forces, stress, info)
-                        j = nxt[j]
+        order[start[cell_of[i]]] = i
+        start[cell_of[i]] += 1
+    # count[c] .. count[c+1] are the particles of cell c in ``order``
+    Lx = cell[0]
+    Ly = cell[1]
+    Lz = cell[2]
+    for ca in range(nc[0]):
+        for cb in range(nc[1]):
+            for cc in range(nc[2]):
+                A = (ca * nc[1] + cb) * nc[2] + cc
+                for a in range(0, 2):
+                    for b in range(-1 if a == 1 else 0, 2):
+                        for c in range(-1 if (a == 1 or b == 1) else 0, 2):
+                            same = a == 0 and b == 0 and c == 0
+                            B = ((((ca + a) % nc[0]) * nc[1] + (cb + b) % nc[1]) * nc[2]
+                                 + (cc + c) % nc[2])
+                            for ka in range(count[A], count[A + 1]):
+                                i = order[ka]
+                                xi = positions[i, 0]
+                                yi = positions[i, 1]
+                                zi = positions[i, 2]
+                                kb0 = ka + 1 if same else count[B]
+                                for kb in range(kb0, count[B + 1]):
+                                    j = order[kb]
+                                    dx = positions[j, 0] - xi
+                                    dy = positions[j, 1] - yi
+                                    dz = positions[j, 2] - zi
+                                    dx -= Lx * math.floor(dx / Lx + 0.5)
+                                    dy -= Ly * math.floor(dy / Ly + 0.5)
+                                    dz -= Lz * math.floor(dz / Lz + 0.5)
+                                    dij = radii[i] + radii[j]
+                                    if dx * dx + dy * dy + dz * dz >= dij * dij:
+                                        continue
+                                    _add_contact(i, j, dx, dy, dz, radii, material, kind,
+                                                 params, forces, stress, info)
 
 
 @njit(cache=True)
