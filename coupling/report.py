@@ -34,6 +34,11 @@ def _yes(flag: bool) -> str:
     return "yes" if flag else "no"
 
 
+def _combine(*flags: bool) -> str:
+    """'yes' if every part of a claim holds, 'no' if none, else 'partly'."""
+    return "yes" if all(flags) else ("no" if not any(flags) else "partly")
+
+
 def _entries(n: dict) -> list[dict]:
     """One dict per figure: id, title, images, paper, ours, verdict."""
     F = n["figures"]
@@ -119,8 +124,9 @@ def _entries(n: dict) -> list[dict]:
         ours=f"precursor {_f(pr, '.2f')} km/s, compaction wave {_f(cp, '.2f')} km/s (lab frame; "
              f"material frame {_f(f24.get('precursor_material_speed_km_s'), '.2f')} / "
              f"{_f(f24.get('compaction_material_speed_km_s'), '.2f')} km/s).",
-        verdict=("two waves found; precursor/compaction = "
-                 f"{pr / cp:.2f} (paper 3.26)" if pr and cp else "a front was not found.")))
+        verdict=(f"partly: two waves, {pr:.2f} / {cp:.2f} km/s vs the paper's 3.46 / 1.06 "
+                 f"km/s ({100 * (pr / 3.46 - 1):+.0f} % / {100 * (cp / 1.06 - 1):+.0f} %)."
+                 if pr and cp else "no: a front was not found.")))
     fc = F["26"]["full_compaction_us"]
     v130 = max(float(k) for k in fc)
     t130 = fc[[k for k in fc if float(k) == v130][0]]
@@ -209,7 +215,8 @@ def _entries(n: dict) -> list[dict]:
         ours="final bulk porosity BCC / CH: " + ", ".join(
             f"{v:g} m/s: {p:.3f} / {ch_phi.get(v, float('nan')):.3f}" for v, p in bcc_phi)
              + "; BCC fully dense at " + ", ".join(
-            f"{v:g} m/s: {_f(t, '.1f', 'never')} us" for v, t in full_bcc.items()) + ".",
+            f"{v:g} m/s: " + ("never" if t is None else f"{t:.1f} us")
+            for v, t in full_bcc.items()) + ".",
         verdict=_yes(bcc_phi[0][1] < ch_phi.get(bcc_phi[0][0], 0.0))
         + f": at {bcc_phi[0][0]:g} m/s BCC leaves less porosity than CH; complete "
           f"compaction at the highest velocity: {_yes(full_bcc[max(full_bcc)] is not None)}."))
@@ -244,11 +251,20 @@ def _entries(n: dict) -> list[dict]:
                 for v, pos in _by_key(f["final_position_mm"])) + " mm"
         else:
             ours = "final bulk porosity " + _series(f["final_bulk_porosity"], "", ".3f")
+        verdict = "shown; no test data in the repository."
+        if fid == "39":
+            ch0 = dict(_by_key(F["26"]["final_bulk_porosity"]))
+            rel = dict(_by_key(f["final_bulk_porosity"]))
+            less = all(rel[v] >= ch0[v] for v in rel if v in ch0)
+            verdict = (_yes(less) + ": the relaxed specimen ends at least as porous as with "
+                       "beta_c = 0 at every velocity (" + ", ".join(
+                           f"{v:g} m/s: {rel[v]:.3f} vs {ch0[v]:.3f}" for v in rel if v in ch0)
+                       + ").")
         out.append(dict(id=fid, title=f"CH with beta_c = 0.375: {what}",
                         images=[f"figures/fig_{fid}.png"],
                         paper="With relaxed constraints the predictions approach the tests; "
                               "the final compacted state changes immediately (Fig. 39).",
-                        ours=ours + ".", verdict="shown."))
+                        ours=ours + ".", verdict=verdict))
     f40 = F["40"]["max_interface_mm"]
     keys = sorted(f40, key=float)
     b0, b1 = dict(_by_key(f40[keys[0]])), dict(_by_key(f40[keys[-1]]))
@@ -262,9 +278,11 @@ def _entries(n: dict) -> list[dict]:
             f"{v:g} m/s: {b0[v]:.3f} / {b1.get(v, float('nan')):.3f} mm" for v in b0)
              + "; final bulk porosity with beta_c = 0.375 at the highest of 52/101/130 m/s: "
              f"{f39[max(f39)]:.3f}.",
-        verdict=_yes(all(b1[v] > b0[v] for v in b0 if v in b1)) + " for larger displacements; "
+        verdict=_combine(all(b1[v] > b0[v] for v in b0 if v in b1), f39[max(f39)] > 1e-3)
+        + ": larger displacements with beta_c = 0.375: "
+        + _yes(all(b1[v] > b0[v] for v in b0 if v in b1)) + "; "
         + ("incomplete" if f39[max(f39)] > 1e-3 else "complete")
-        + f" compaction at {max(f39):g} m/s with beta_c = 0.375."))
+        + f" compaction at {max(f39):g} m/s with beta_c = 0.375 (paper: incomplete)."))
     p27, p41 = max(F["27"]["max_pressure_MPa"]), max(F["41"]["max_pressure_MPa"])
     out.append(dict(
         id="41", title="local porosity and pressure at 112 m/s, beta_c = 0.375",
