@@ -210,22 +210,42 @@ def test_partial_file_is_recomputed(pool_sweep, tmp_path):
     assert [r["status"] for r in second.rows] == ["complete", "complete"]
 
 
-def test_failed_case_is_recorded_and_the_others_finish(tmp_path):
-    # 20 km/s crushes the coarse specimen: the solver stops with a FloatingPointError
-    spec = make_spec(cases=[{"velocity": 52.0}, {"velocity": 2.0e4}, {"velocity": 130.0}],
-                     fixed=FIXED)
-    ex = CountingExecutor()
+class FlakyExecutor(CountingExecutor):
+    """Inline, but the call number ``bad`` fails as a lost worker would."""
+
+    def __init__(self, bad):
+        super().__init__()
+        self.bad = bad
+
+    def submit(self, fn, /, *args, **kwargs):
+        if self.calls + 1 == self.bad:
+            self.calls += 1
+            fut = Future()
+            fut.set_exception(RuntimeError("worker lost"))
+            return fut
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_failed_cases_are_recorded_and_the_others_finish(tmp_path):
+    # case 1: a fixed time step far above the stable one (refused when the simulation is
+    # built); case 2: its worker dies (the executor's future fails)
+    spec = make_spec(cases=[{"velocity": 52.0}, {"velocity": 80.0, "run.dt": 1e-3},
+                            {"velocity": 100.0}, {"velocity": 130.0}], fixed=FIXED)
+    ex = FlakyExecutor(bad=2)
     table = run_sweep(spec, tmp_path, executor=ex)
-    assert ex.calls == 3
+    assert ex.calls == 3  # case 1 never reaches the executor
     st = [r["status"] for r in table.rows]
-    assert st == ["complete", "failed", "complete"]
-    bad = table.rows[1]
-    assert "FloatingPointError" in bad["error"] and bad["max_plunger_displacement_m"] is None
-    assert "failed" in (tmp_path / "summary.md").read_text()
-    assert len(list((tmp_path / "runs").glob("*.error.json"))) == 1
+    assert st == ["complete", "failed", "failed", "complete"]
+    assert "stable time step" in table.rows[1]["error"]
+    assert "worker lost" in table.rows[2]["error"]
+    assert table.rows[2]["max_plunger_displacement_m"] is None
+    assert (tmp_path / "summary.md").read_text().count("failed") == 2
+    assert len(list((tmp_path / "runs").glob("*.error.json"))) == 2
     ex2 = CountingExecutor()
-    run_sweep(spec, tmp_path, executor=ex2)
-    assert ex2.calls == 1  # only the failed case is retried
+    again = run_sweep(spec, tmp_path, executor=ex2)
+    assert ex2.calls == 1  # only the lost case is retried (case 1 fails again at build)
+    assert [r["status"] for r in again.rows] == ["complete", "failed", "complete", "complete"]
+    assert len(list((tmp_path / "runs").glob("*.error.json"))) == 1
 
 
 # ------------------------------------------------------------------ CLI
@@ -241,6 +261,6 @@ def test_cli_sweep_and_errors(tmp_path, capsys):
     assert "2 of 2 cases complete" in capsys.readouterr().out
     assert main(["sweep", "--grid", "speed=1,2", "--out", str(tmp_path)]) == 2
     assert "'speed'" in capsys.readouterr().err
-    assert main(["sweep", "--grid", "velocity=2e4", *args[3:], "--out",
-                 str(tmp_path / "f")]) == 1
+    assert main(["sweep", "--grid", "velocity=52", *args[3:], "--set", "run.dt=1e-3",
+                 "--out", str(tmp_path / "f")]) == 1
     assert "failed" in capsys.readouterr().out
