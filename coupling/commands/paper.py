@@ -332,7 +332,9 @@ def run(args) -> int:
     t0 = time.perf_counter()
     _say(f"[3/5] impact runs: {len(plan)} ({n_cached} cached) ...")
     with progress(total=len(plan), desc="impact runs", unit="run") as bar:
-        paths = run_scenes(list(plan.values()), out / "runs", workers=args.workers,
+        # all cached: no worker pool to spawn (each worker would load numba caches)
+        workers = 1 if n_cached == len(plan) else min(args.workers, len(plan) - n_cached)
+        paths = run_scenes(list(plan.values()), out / "runs", workers=workers,
                            cache_dir=out / "laws", progress=bar)
     timings["impact_runs"] = time.perf_counter() - t0
     _say(f"[3/5] impact runs done ({timings['impact_runs']:.1f} s)")
