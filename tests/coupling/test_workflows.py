@@ -207,3 +207,23 @@ def test_paper_scene_changes():
     spec = s.body("specimen")
     assert s.bodies[0]["velocity"] == 101.0 and spec["beta_c"] == 0.375
     assert spec["rve"] == "ch_full" and spec["elements"] == 40 and s.run["t_end"] == 20e-6
+
+
+def test_compare_on_an_executor_equals_inline(laws, tmp_path):
+    """Runs submitted to a concurrent.futures executor give the same outcomes, bit for
+    bit, as the inline runs (the configuration hash, not the route, names a run)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    values, d = laws
+    sub = {"ch": values["ch"], "polynomial": values["polynomial"]}
+    inline = compare(sub, (52.0, 139.0), tmp_path / "a", base_text=COARSE, cache_dir=d)
+    with ThreadPoolExecutor(2) as ex:
+        pooled = compare(sub, (52.0, 139.0), tmp_path / "b", base_text=COARSE, cache_dir=d,
+                         executor=ex)
+    keys = ("max_plunger_displacement_m", "final_porosity", "final_compression",
+            "peak_pressure_Pa", "mean_temperature_rise_K", "t_full_compaction_s")
+    for a, b in zip(inline.rows, pooled.rows, strict=True):
+        assert (a["law"], a["velocity_m_s"]) == (b["law"], b["velocity_m_s"])
+        assert all(a[k] == b[k] for k in keys)
+        assert os.path.basename(a["result"]) == os.path.basename(b["result"])
+        assert b["wall_s"] is not None and b["wall_s"] > 0
