@@ -125,16 +125,19 @@ def j2_flow_stress(params, eps_p):
 
 
 @njit(cache=True)
-def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n):
+def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n, rate_prev):
     """Plastic increment dep > 0 solving the backward-Euler consistency condition (Eqs. 18-19)
 
         f = sig_tr - 3 mu dep - g(eps_pn + dep) (dep / rate_scale + 1)^(1/m) = 0,
 
     with rate_scale = epsdot0 dt. Unknown u = log(1 + dep / rate_scale) (so the rate factor is
     exp(u / m) and dep = rate_scale expm1(u)): f(u) is strictly decreasing, f(0) = sig_tr -
-    g_n > 0, and f <= 0 at the rate-independent perfectly plastic increment
-    (sig_tr - g_n) / (3 mu), where Newton starts; Newton steps that leave the bracket are
-    replaced by bisection. Returns NaN if not converged.
+    g_n > 0, and f <= 0 at u_hi of the rate-independent perfectly plastic increment
+    (sig_tr - g_n) / (3 mu). Newton starts from the last step's plastic rate ``rate_prev``
+    [1/s] (u = log(1 + rate_prev / epsdot0), the warm start: 2-3 iterations on a flowing
+    element instead of 6-7 from u_hi) when it lies inside (0, u_hi), else from u_hi;
+    Newton steps that leave the bracket are replaced by bisection. Returns NaN if not
+    converged.
     """
     sigma0 = params[J2_SIGMA0]
     eps0 = params[J2_EPS0]
@@ -144,6 +147,10 @@ def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n):
     lo = 0.0
     hi = math.log1p((sig_tr - g_n) / (3.0 * mu * rate_scale))
     u = hi
+    if rate_prev > 0.0:
+        u_warm = math.log1p(rate_prev / params[J2_EPSDOT0])
+        if u_warm < hi:
+            u = u_warm
     for _ in range(_MAX_ITER):
         em1 = math.expm1(u)
         dep = rate_scale * em1
@@ -207,7 +214,7 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
         state[J2_DW_P] = 0.0
         return t1 * inv_j, t2 * inv_j, t3 * inv_j
     rate_scale = params[J2_EPSDOT0] * dt
-    dep = _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n)
+    dep = _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n, state[J2_EPS_P_RATE])
     if not math.isfinite(dep):
         return nan, nan, nan
     # radial return and exponential update of F^p (Eq. 17), traceless exponent
