@@ -159,7 +159,9 @@ NaN** = a run that finished with a non-finite field (none is expected: it is a b
 Max plunger displacement: of its back face (the specimen contact), over the frames.
 Final porosity: mean and minimum over the specimen's elements at the end of a complete
 run.
-Wall times on a shared 2-core machine (indicative only).
+Wall times on a shared 2-core machine (indicative only). What the map shows (convergence
+in mesh and stiffness, the physics of the no-compaction rows, the defects found):
+`docs/model/verification.md`, section 3.
 
 """
 
@@ -196,7 +198,8 @@ def main(argv=None):
     for case in BEYOND:
         beyond.append(run_case(case))
         print(beyond[-1], flush=True)
-    base = ", ".join(f"{k} = {v}" for k, v in BASELINE.items() if v is not None)
+    base = ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                     for k, v in BASELINE.items() if v is not None)
     text = HEADER.format(t_end_us=T_END * 1e6, out_us=OUTPUT * 1e6, baseline=base)
     text += table(rows) + "\n"
     bad = [r for r in rows + beyond if r["outcome"] == "SILENT NaN"]
