@@ -354,6 +354,15 @@ def test_elastic_precursor_then_compaction_shock(nial):
     Xc, frames = piston_run(m, 300.0, t_end, n_frames=60)
     c_meas = front_speed(Xc, frames, 0.5 * S_hel, 0.15 * t_pre, t_pre)
     assert c_meas == pytest.approx(c_e, rel=0.03)
+    # the precursor's amplitude: the plateau between it and the fastest plastic
+    # characteristic; measured +2.1 % in S and +2.4 % in [u] = S_H / (rho0 c_e), the
+    # viscoplastic overstress at the precursor's strain rate
+    t, S_x, _, _, v = min(frames, key=lambda f: abs(f[0] - 0.8 * LENGTH / c_e))
+    c_fan = w.speed_at_level(1.0001 * S_hel)
+    sel = (Xc > LENGTH - 0.9 * c_e * t) & (Xc < LENGTH - 1.1 * c_fan * t)
+    assert sel.sum() > 50
+    assert np.median(S_x[sel]) == pytest.approx(S_hel, rel=0.04)
+    assert 300.0 - np.median(v[sel]) == pytest.approx(S_hel / (m.rho0 * c_e), rel=0.04)
     U_meas = front_speed(Xc, frames, 0.5 * (S_a + S_b), 0.3 * t_end, t_end)
     assert U_meas == pytest.approx(U, rel=0.02)
     x_front = LENGTH - U * t_end
