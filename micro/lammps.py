@@ -82,11 +82,13 @@ def load_lammps():
 
 def _find_executable(name: str) -> str:
     """Path of an executable shipped in the environment's bin directory (or on PATH)."""
-    candidates = [os.path.join(sys.prefix, "bin", name)]
+    candidates = []
     if name == "lmp" and lammps_available():
+        # the real binary inside the package first (bin/lmp is a Python wrapper around it)
         spec = importlib.util.find_spec("lammps")
         if spec is not None and spec.origin is not None:
             candidates.append(os.path.join(os.path.dirname(spec.origin), "lmp"))
+    candidates.append(os.path.join(sys.prefix, "bin", name))
     for c in candidates:
         if os.path.isfile(c) and os.access(c, os.X_OK):
             return c
@@ -217,10 +219,22 @@ def _pair_commands(law, packing, pair: str) -> list[str]:
     n_types = len(packing.material_names)
     if pair == "lepton":
         cutoff = 2.0 * float(np.max(packing.radii))
-        cmds = [f"pair_style lepton/sphere {cutoff!r}"]
+        radii = packing.radii
+        if np.all(radii == radii[0]):
+            # equal spheres: plain ``pair_style lepton`` with the radii as numbers (a
+            # smaller expression tree, evaluated faster than lepton/sphere's)
+            R = repr(float(radii[0]))
+            style = "lepton"
+        else:
+            R = None
+            style = "lepton/sphere"
+        cmds = [f"pair_style {style} {cutoff!r}"]
         for i in range(n_types):
             for j in range(i, n_types):
-                cmds.append(f'pair_coeff {i + 1} {j + 1} "{lepton_energy_expression(law, i, j)}"')
+                expr = lepton_energy_expression(law, i, j)
+                if R is not None:
+                    expr = expr.replace("radi", R).replace("radj", R)
+                cmds.append(f'pair_coeff {i + 1} {j + 1} "{expr}"')
         return cmds
     if law.kind != KIND_HERTZ:
         raise ValueError(f"pair = 'granular' needs a HertzLaw; got {type(law).__name__} "
@@ -234,7 +248,8 @@ def _pair_commands(law, packing, pair: str) -> list[str]:
 def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton", *,
                     workdir: str | None = None, keep_files: bool = False,
                     dmax_rel: float = 0.02, skin_rel: float = 0.1, max_retries: int = 20,
-                    density: float = 1000.0, damp_steps: int = 2000):
+                    density: float = 1000.0, damp_steps: int = 2000,
+                    minimizer: str = "fire"):
     """Compress ``packing`` with ``law`` following ``protocol`` on LAMMPS (paper Sec. 2.3.2).
 
     The same protocol as :func:`micro.compress.compress`: affine isotropic remaps of the
@@ -282,16 +297,18 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
     radii = packing.radii
     d_min, d_mean, r_max = 2.0 * float(np.min(radii)), 2.0 * float(np.mean(radii)), float(np.max(radii))
     tol = protocol.force_tol_rel
-    force_floor = tol * float(law.force(1e-9 * d_mean, 0.5 * d_mean, 0.5 * d_mean))
-    relax_kw: dict = {"relax": "minimize"}
+    # tolerance floor (states with few or no contacts): that of one contact at overlap 1e-4 d
+    force_floor = tol * float(law.force(1e-4 * d_mean, 0.5 * d_mean, 0.5 * d_mean))
+    # pseudo-dynamics (FIRE, damped runs): dt from the stiffest contact expected at
+    # alpha_min on the lightest particle; viscous drag ~ sqrt(k m) for the damped runs
+    strain = 1.0 - (protocol.alpha_min / packing.alpha) ** (1.0 / 3.0)
+    k_max = float(law.stiffness(max(strain, 1e-3) * 2.0 * r_max, r_max, r_max))
+    mass = density * 4.0 / 3.0 * math.pi * float(np.min(radii)) ** 3
+    dt = 0.1 * math.sqrt(mass / k_max)
+    relax_kw: dict = {"relax": "minimize", "minimizer": minimizer, "timestep": dt}
     if pair == "granular":
-        # damped dynamics: dt from the stiffest contact expected at alpha_min, viscous
-        # drag gamma ~ 2 sqrt(k m) (critical for one contact) on the lightest particle
-        strain = 1.0 - (protocol.alpha_min / packing.alpha) ** (1.0 / 3.0)
-        k_max = float(law.stiffness(max(strain, 1e-3) * 2.0 * r_max, r_max, r_max))
-        mass = density * 4.0 / 3.0 * math.pi * float(np.min(radii)) ** 3
-        relax_kw = {"relax": "damped", "timestep": 0.1 * math.sqrt(mass / k_max),
-                    "damp_steps": int(damp_steps), "viscous": 0.5 * math.sqrt(k_max * mass)}
+        relax_kw = {"relax": "damped", "timestep": dt, "damp_steps": int(damp_steps),
+                    "viscous": 0.5 * math.sqrt(k_max * mass)}
 
     own_dir = workdir is None
     wd = tempfile.mkdtemp(prefix="micro-rve-lammps-") if own_dir else os.fspath(workdir)
@@ -308,6 +325,7 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
             box_lengths=lengths, n_load=n_load, skin=skin_rel * d_mean,
             force_tol_rel=tol, force_floor=force_floor, dmax=dmax_rel * d_min,
             max_iter=protocol.max_iter, max_retries=max_retries, dump_prefix=dump_prefix,
+            d_mean=d_mean,
             **relax_kw)
         with open(script_path, "w") as f:
             f.write(script)
@@ -323,7 +341,12 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
             exe, mpiexec = lammps_executables()
             cmd = [mpiexec, "-n", str(ranks), exe, "-in", script_path, "-log", log,
                    "-screen", "none", "-nocite"]
-            proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True)
+            env = dict(os.environ)
+            mpi = find_mpi_library()
+            if mpi is not None:  # the real lmp binary finds libmpi.so.12 through this
+                env["LD_LIBRARY_PATH"] = os.pathsep.join(
+                    p for p in (os.path.dirname(mpi), env.get("LD_LIBRARY_PATH", "")) if p)
+            proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, env=env)
             if proc.returncode != 0:
                 tail = open(log).read()[-2000:] if os.path.exists(log) else proc.stderr[-2000:]
                 raise RuntimeError(f"LAMMPS ({' '.join(cmd)}) failed with code "
@@ -358,7 +381,7 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
     prov = {
         "backend": "lammps",
         "lammps_version": version,
-        "pair_style": "lepton/sphere" if pair == "lepton" else "granular hertz/material",
+        "pair_style": pair_cmds[0].split()[1] + (" hertz/material" if pair == "granular" else ""),
         "pair_commands": pair_cmds,
         "ranks": ranks,
         "relaxation": (f"minimize cg, line forcezero, min_modify norm max, dmax = {dmax_rel} "

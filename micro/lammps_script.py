@@ -74,7 +74,8 @@ def compression_script(*, data_file: str, results_file: str, pair_commands: list
                        force_tol_rel: float, force_floor: float, dmax: float, max_iter: int,
                        max_retries: int = 20, relax: str = "minimize", timestep: float = 0.0,
                        damp_steps: int = 0, viscous: float = 0.0,
-                       dump_prefix: str | None = None) -> str:
+                       dump_prefix: str | None = None, minimizer: str = "fire",
+                       d_mean: float = 1.0) -> str:
     """The whole LAMMPS input script for one compression curve.
 
     box_lengths : (k, 3) [m] cell edge lengths per point; row 0 is the initial cell (relaxed
@@ -110,22 +111,26 @@ def compression_script(*, data_file: str, results_file: str, pair_commands: list
         "compute p all pressure NULL virial",
         "compute contacts all contact/atom",
         "compute ncontact all reduce sum c_contacts",
-        "compute pairforce all pair/local force",
-        "compute fsum all reduce sum c_pairforce inputs local",
         "variable fatom atom sqrt(fx*fx+fy*fy+fz*fz)",
         "compute fmaxatom all reduce max v_fatom",
-        "variable fmean equal c_fsum/(0.5*c_ncontact+(c_ncontact==0))",
+        # mean contact force from the virial: tr(P) V = sum_c f_c r_c ~ N_c <f> d_mean
+        f"variable fmean equal 3.0*c_p*vol/((0.5*c_ncontact+(c_ncontact==0))*{float(d_mean)!r})",
         f"variable ftolrel equal {float(force_tol_rel)!r}*v_fmean",
         f"variable ftol equal ternary(v_ftolrel>{float(force_floor)!r},v_ftolrel,"
         f"{float(force_floor)!r})",
         # every compute read by a variable between runs must be current: all in thermo
         "thermo_style custom step pe c_p c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6] "
-        "c_ncontact c_fsum c_fmaxatom v_fmean",
+        "c_ncontact c_fmaxatom v_fmean",
         "thermo_modify norm no",
         "thermo 0",
     ]
     if relax == "minimize":
-        out += ["min_style cg", f"min_modify dmax {float(dmax)!r} line forcezero norm max"]
+        if minimizer == "fire":
+            out += [f"timestep {float(timestep)!r}", "min_style fire",
+                    f"min_modify dmax {float(dmax)!r} norm max"]
+        else:
+            out += [f"min_style {minimizer}",
+                    f"min_modify dmax {float(dmax)!r} line forcezero norm max"]
     elif relax == "damped":
         if timestep <= 0.0 or damp_steps < 1 or viscous <= 0.0:
             raise ValueError("damped relaxation needs timestep > 0 s, damp_steps >= 1 and "
@@ -142,13 +147,18 @@ def compression_script(*, data_file: str, results_file: str, pair_commands: list
         if k > 0:
             out.append(f"change_box all x final 0.0 {float(lx)!r} y final 0.0 {float(ly)!r} "
                        f"z final 0.0 {float(lz)!r} remap units box")
-        out += ["run 0 post no", "variable t0 equal $(step)",
+        if k == 0:
+            out += ["run 0 post no", "variable ftoluse equal $(v_ftol:%.17g)"]
+        # later points start from the previous point's tolerance (computes are not current
+        # after change_box), then the criterion is re-checked on the relaxed state
+        out += ["variable t0 equal $(step)",
                 f"variable r{tag} loop {int(max_retries)}", f"label retry_{tag}"]
         if relax == "minimize":
-            out.append(f"minimize 0.0 $(v_ftol:%.17g) {int(max_iter)} {int(10 * max_iter)}")
+            out.append(f"minimize 0.0 ${{ftoluse}} {int(max_iter)} {int(10 * max_iter)}")
         else:
             out.append(f"run {int(damp_steps)} post no")
-        out += [f'if "$(c_fmaxatom) <= $(v_ftol)" then "jump SELF done_{tag}"',
+        out += ["variable ftoluse equal $(v_ftol:%.17g)",
+                f'if "$(c_fmaxatom) <= ${{ftoluse}}" then "jump SELF done_{tag}"',
                 f"next r{tag}", f"jump SELF retry_{tag}", f"label done_{tag}",
                 f"variable r{tag} delete", "variable iters equal $(step-v_t0)",
                 f'print "{fmt}" append {results_file} screen no']
