@@ -203,13 +203,10 @@ def test_eq12_has_no_compressive_branch_below_the_tmd_limit():
         run(tmd=0.40)
 
 
-# ------------------------------------------------------------------ a bug, pinned
-@pytest.mark.xfail(strict=True, reason=(
-    "macro/solver.py Simulation._assemble: self.v = np.concatenate([np.full(b.X.size, "
-    "b.velocity) ...]) takes the dtype of b.velocity; an int velocity (Body(velocity=300)) "
-    "makes v an int64 array and the kernel truncates every velocity update silently. Fix: "
-    "np.full(b.X.size, float(b.velocity)) (or coerce in Body.__post_init__)."))
+# ------------------------------------------------------------------ bugs found here, fixed
 def test_integer_initial_velocity_runs_like_the_float_one():
+    """Regression (fixed in cc471d3): an int velocity made Simulation.v an int64 array and
+    the kernel truncated every velocity update silently."""
     def final(v0):
         a = elastic_body("a", -0.01, 0.01, 20, 7800.0, 200e9, 0.3, velocity=v0)
         b = elastic_body("b", 0.0, 0.01, 20, 7800.0, 200e9, 0.3, velocity=0 * v0)
@@ -221,13 +218,10 @@ def test_integer_initial_velocity_runs_like_the_float_one():
     assert not math.isnan(final(10.0)[0])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "macro/solver.py Simulation._initialize: dt_next = dt_safety x the stable step of the "
-    "body at rest, blind to the initial velocity jump at a fixed node; at 2 km/s into 50 % "
-    "TMD that first step (63 ns) compresses the last element by v dt / l0 = 63 % and the run "
-    "stops at step 1 (beyond the pole of Eq. 12), while dt = 2 ns or dt_safety = 0.2 run "
-    "through. Fix: cap the first step by a strain increment, e.g. dt <= 0.05 l0 / |v_i+1 - v_i|."))
 def test_anvil_impact_at_2_km_s_runs_with_the_default_step():
+    """Regression (fixed in cc471d3 by a strain-increment cap on the step): the first step,
+    0.8 x the stable step at rest, compressed the element next to the anvil by 63 % at
+    2 km/s into 50 % TMD and the run stopped at step 1 beyond the pole of Eq. 12."""
     m = get_material("nial_30_70").with_overrides(tmd=0.5)
 
     def sim(**kw):
