@@ -1,0 +1,130 @@
+"""Our numba DEM against LAMMPS on the same compression (DESIGN.md section 8).
+
+Jittered BCC packings (compressed to alpha 1.42, jitter 1 % of a diameter) are compressed
+to alpha 1.40 in ``--steps`` steps with the similarity law (kappa = 530 MPa, m = 3) and
+force_tol_rel = ``--tol``, on
+
+- our DEM (``micro.compress.compress``, FIRE in numba),
+- LAMMPS, 1 rank, ``pair_style lepton`` (in-process library),
+- LAMMPS, 2 ranks (``mpiexec -n 2 lmp``), unless ``--no-mpi``.
+
+Printed per size, from the same run: wall time per curve [s], relaxation iterations,
+particle force evaluations per second (iterations x N / wall time), the ratio of wall
+times ours / LAMMPS and the 2-rank speed-up, and the largest relative difference of the
+two p(alpha) curves.  Usage::
+
+    python benchmarks/compress.py --sizes 2000,16000 [--sizes 128000] [--no-mpi]
+
+Sizes are rounded to the nearest 2 n^3 (BCC cells).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+
+def _bcc_cells(n_target: int) -> int:
+    return max(1, int(round((n_target / 2.0) ** (1.0 / 3.0))))
+
+
+def _count_dem_iterations():
+    """Wrap micro.relax.relax (imported at call time by compress) to count FIRE iterations."""
+    import micro.relax as relax_module
+
+    original = relax_module.relax
+    counter = {"iterations": 0}
+
+    def counting(*args, **kwargs):
+        res = original(*args, **kwargs)
+        counter["iterations"] += int(res.iterations)
+        return res
+
+    relax_module.relax = counting
+    return counter, lambda: setattr(relax_module, "relax", original)
+
+
+def run(sizes, steps: int, tol: float, mpi: bool) -> list[dict]:
+    from micro import packing as pk
+    from micro.compress import CompressionProtocol, compress
+    from micro.contact import SimilarityLaw
+    from micro.lammps import compress_lammps
+
+    D = 2.0e-5
+    law = SimilarityLaw(kappa=530e6, m=3.0)
+    prot = CompressionProtocol(alpha_min=1.40, steps=steps, force_tol_rel=tol,
+                               max_iter=200_000)
+    # warm up numba (compilation is not part of the measurement)
+    compress(pk.jittered(pk.bcc(cells=2, diameter=D).scaled_to_alpha(1.42), 0.01 * D, 0),
+             law, CompressionProtocol(alpha_min=1.41, steps=1, force_tol_rel=1e-3))
+    rows = []
+    for n_target in sizes:
+        cells = _bcc_cells(n_target)
+        packing = pk.jittered(pk.bcc(cells=cells, diameter=D).scaled_to_alpha(1.42),
+                              0.01 * D, seed=1)
+        n = packing.n
+        row = {"n": n}
+        counter, restore = _count_dem_iterations()
+        try:
+            t = time.perf_counter()
+            ours = compress(packing, law, prot)
+            row["dem_s"] = time.perf_counter() - t
+        finally:
+            restore()
+        row["dem_iter"] = counter["iterations"]
+        t = time.perf_counter()
+        lmp1 = compress_lammps(packing, law, prot, ranks=1)
+        row["lmp1_s"] = time.perf_counter() - t
+        row["lmp1_iter"] = int(sum(lmp1.provenance["iterations"]))
+        row["max_rel_dp"] = float(np.max(np.abs(lmp1.pressure - ours.pressure)
+                                         / np.abs(ours.pressure)))
+        if mpi:
+            t = time.perf_counter()
+            lmp2 = compress_lammps(packing, law, prot, ranks=2)
+            row["lmp2_s"] = time.perf_counter() - t
+            row["lmp2_iter"] = int(sum(lmp2.provenance["iterations"]))
+            row["max_rel_dp_2v1"] = float(np.max(np.abs(lmp2.pressure - lmp1.pressure)
+                                                 / np.abs(lmp1.pressure)))
+        rows.append(row)
+        _print_row(row)
+    return rows
+
+
+def _print_row(r: dict) -> None:
+    n = r["n"]
+    dem_rate = r["dem_iter"] * n / r["dem_s"]
+    l1_rate = r["lmp1_iter"] * n / r["lmp1_s"]
+    print(f"N = {n}")
+    print(f"  ours (numba DEM)  : {r['dem_s']:8.2f} s/curve, {r['dem_iter']:7d} iterations, "
+          f"{dem_rate:10.3e} particle-force evaluations/s")
+    print(f"  LAMMPS 1 rank     : {r['lmp1_s']:8.2f} s/curve, {r['lmp1_iter']:7d} iterations, "
+          f"{l1_rate:10.3e} particle-force evaluations/s")
+    print(f"  ratio ours/LAMMPS : wall {r['dem_s'] / r['lmp1_s']:.3f}, "
+          f"per evaluation {(r['dem_s'] / max(r['dem_iter'], 1)) / (r['lmp1_s'] / max(r['lmp1_iter'], 1)):.3f}")
+    print(f"  max |p_LAMMPS - p_ours| / p_ours = {r['max_rel_dp']:.2e}")
+    if "lmp2_s" in r:
+        l2_rate = r["lmp2_iter"] * n / r["lmp2_s"]
+        print(f"  LAMMPS 2 ranks    : {r['lmp2_s']:8.2f} s/curve, {r['lmp2_iter']:7d} "
+              f"iterations, {l2_rate:10.3e} particle-force evaluations/s, speed-up "
+              f"{r['lmp1_s'] / r['lmp2_s']:.2f}; max |p_2 - p_1| / p_1 = "
+              f"{r['max_rel_dp_2v1']:.2e}")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default="2000,16000",
+                    help="comma-separated particle counts (default 2000,16000; 128000 optional)")
+    ap.add_argument("--steps", type=int, default=2)
+    ap.add_argument("--tol", type=float, default=1e-6, help="force_tol_rel of the protocol")
+    ap.add_argument("--no-mpi", action="store_true", help="skip the 2-rank LAMMPS run")
+    args = ap.parse_args(argv)
+    sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
+    run(sizes, args.steps, args.tol, not args.no_mpi)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
