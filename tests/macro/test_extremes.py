@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from macro import porosity as por
 from macro.bodies import elastic_body
 from macro.materials import get_material
 from macro.scene import build_simulation, parse_scene
@@ -173,13 +174,15 @@ def test_fixed_step_above_the_stable_step_is_refused():
 
 def test_compression_beyond_the_hugoniot_pole_stops_naming_body_and_element():
     """A piston far beyond the map (20 km/s into 50 % TMD) drives J v0 below the pole of
-    Eq. 12 or inverts an element: the run stops with FloatingPointError naming the
-    specimen and an element, never a silent NaN."""
+    Eq. 12: the run stops with FloatingPointError naming the specimen and the element,
+    never a silent NaN; the element's porosity state says why."""
     m = get_material("nial_30_70").with_overrides(tmd=0.5)
     body = specimen_body("specimen", 0.0, 0.004, 20, m, velocity=20000.0, fixed_end="back")
     sim = Simulation([body])
-    with pytest.raises(FloatingPointError, match=r"body 'specimen', element \d+"):
+    with pytest.raises(FloatingPointError, match=r"body 'specimen', element \d+") as err:
         sim.advance_to(1e-6)
+    e = int(err.value.args[0].split("element ")[1].split(",")[0])
+    assert sim.state[e, por.ST_STATUS] == por.STATUS_BEYOND_POLE  # the cause, kept in state
 
 
 @pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # low_pressure_fix's scan
