@@ -17,25 +17,9 @@ def add_arguments(parser):
                         help="lateral relaxation beta_c of the porous bodies (Eq. 65)")
     parser.add_argument("--elements", type=int, help="elements of the porous bodies")
     parser.add_argument("--sigma0", type=float, help="macroscopic yield sigma_0 [Pa]")
-    parser.add_argument("--rve", help="RVE law: ch, ch_full, dense or a law file (JSON)")
+    parser.add_argument("--rve", help="RVE law: ch, ch_full, dense, bcc, a law file (JSON) or a packing recipe")
     parser.add_argument("--out", default="run.h5", help="result file (HDF5) [run.h5]")
     parser.add_argument("--plots", default=None, help="folder for the single-run plots")
-
-
-def _law_resolver(value, material):
-    """Resolve a law file through coupling.laws (kind, params, info)."""
-    from coupling import laws
-
-    path = Path(value)
-    if not path.is_file():
-        raise FileNotFoundError(f"--rve / rve = {value!r}: not 'ch', 'ch_full', 'dense' "
-                                "nor an existing law file")
-    import json
-
-    law = laws.load_law(path)
-    kind, params = law.kind, np.ascontiguousarray(law.params, dtype=np.float64)
-    return int(kind), params, {"file": str(path), "kind": int(kind),
-                               "law": json.loads(law.to_json())}
 
 
 def run(args) -> int:
@@ -60,7 +44,9 @@ def run(args) -> int:
                                    args.rve)):
         scene = with_changes(scene, velocity=args.velocity, beta_c=args.beta_c,
                              elements=args.elements, sigma_0=args.sigma0, rve=args.rve)
-    sim, laws = build_simulation(scene, law_resolver=_law_resolver)
+    from coupling.resolve import resolve_law
+
+    sim, laws = build_simulation(scene, law_resolver=resolve_law)
     t_end = scene.run["t_end"]
     wall = time.perf_counter()
     try:
