@@ -41,18 +41,19 @@ SETS = {
     "default": dict(t_end=60e-6, mesh=(25, 50, 100, 200, 400, 800, 1600),
                     projectile=(80, 160, 320, 640, 1280), plunger=(16, 32, 63, 126, 252),
                     dt=(0.2, 0.4, 0.6, 0.8, 0.95), dt_ref=0.1, dt_elements=200,
-                    n_table=(64, 128, 256, 512, 1024, 2048),
+                    n_table=(64, 128, 256, 512, 1024, 2048), n_table_bcc=(128, 512),
                     impact_laws=(("chebyshev", 4), ("chebyshev", 8), ("chebyshev", 12),
                                  ("polynomial", 6), ("table", 11), ("table", 41),
                                  ("table", 161)),
                     perfect=(1, 2, 4, 8, 12, 16, 20), disordered=(1, 2, 3, 4, 5, 6),
+                    spread_cells=(2, 4),
                     tols=(1e-1, 1e-2, 1e-3, 1e-4, 1e-5), tol_ref=1e-7, tol_cells=4,
                     lammps_cells=4),
     "quick": dict(t_end=60e-6, mesh=(25, 50, 100, 200, 400), projectile=(80, 160, 320),
                   plunger=(16, 32, 63), dt=(0.4, 0.8, 0.95), dt_ref=0.2, dt_elements=100,
-                  n_table=(64, 256, 1024), impact_laws=(("chebyshev", 4), ("chebyshev", 12),
-                                                        ("table", 41)),
-                  perfect=(1, 2, 4, 8), disordered=(1, 2, 3, 4), tols=(1e-2, 1e-4),
+                  n_table=(64, 256, 1024), n_table_bcc=(512,),
+                  impact_laws=(("chebyshev", 4), ("chebyshev", 12), ("table", 41)),
+                  perfect=(1, 2, 4, 8), disordered=(1, 2, 3, 4), spread_cells=(2,), tols=(1e-2, 1e-4),
                   tol_ref=1e-6, tol_cells=3, lammps_cells=2),
 }
 
@@ -124,6 +125,9 @@ def plot_tradeoff(path, series, xlabel="wall time [s]", ylabel="error", title=""
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
         for x, y, lab in pts:
             ax.annotate(lab, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    from matplotlib.ticker import NullFormatter
+
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
@@ -180,7 +184,15 @@ def knob_dt(cfg, figdir):
 def knob_table(cfg, figdir):
     rows = tm.porosity_table_study(cfg["n_table"], t_end=cfg["t_end"])
     _impact_plot(figdir / "porosity_table.png", rows, "porosity table vs solve, 130 m/s")
-    return md_table(rows, IMPACT_COLS), rows
+    with tempfile.TemporaryDirectory() as d:
+        path, resolver = tm.bcc_law_file(d)
+        brows = tm.porosity_table_study(cfg["n_table_bcc"], t_end=cfg["t_end"], rve=path,
+                                        law_resolver=resolver)
+    _impact_plot(figdir / "porosity_table_bcc.png", brows, "porosity table vs solve, BCC law")
+    return ("Carroll-Holt (the paper scene's law):\n\n" + md_table(rows, IMPACT_COLS) +
+            "\n\nThe BCC law (Chebyshev 12, rescaled to alpha0 = 1/0.7), where every "
+            "solve iteration inverts the learned law numerically:\n\n" +
+            md_table(brows, IMPACT_COLS)), dict(ch=rows, bcc=brows)
 
 
 def knob_law(cfg, figdir):
@@ -210,17 +222,31 @@ def knob_law(cfg, figdir):
 def knob_packing(cfg, figdir):
     perfect = tu.perfect_size_study(cfg["perfect"])
     dis = tu.disordered_size_study(cfg["disordered"])
+    spreads = [tu.seed_spread(c) for c in cfg["spread_cells"]]
     plot_tradeoff(figdir / "packing.png",
                   {"jittered": ([r["wall_s"] for r in dis], [r["err_p"] for r in dis],
                                 [str(r["particles"]) for r in dis])},
                   title="jittered BCC packing size")
     cols = [("label", "particles"), ("wall_s", "wall [s] per curve"),
             ("err_p", "max abs(dp) / max p"), ("not_converged", "steps not converged")]
+    def scaling(rows, n_min):
+        sel = [r for r in rows if r["particles"] >= n_min and r["wall_s"] > 0]
+        b = tm.convergence_order([r["particles"] for r in sel], [r["wall_s"] for r in sel])
+        last = sel[-1]
+        ext = {n: last["wall_s"] * (n / last["particles"]) ** b for n in (16_000, 128_000)}
+        return (f"wall ~ N^{b:.2f} (fit over N >= {n_min}); extrapolated "
+                f"{ext[16_000]:.3g} s at 16 000 and {ext[128_000]:.3g} s at 128 000 particles")
+
     return ("Perfect lattices (10 steps, alpha0 -> 1.1; reference: closed form):\n\n" +
-            md_table(perfect, cols[:3]) +
-            f"\n\nJittered lattices (amplitude {tu.JITTER:g} D, 6 steps, alpha0 -> 1.2, "
-            "force_tol_rel 1e-4, max_iter 20000; reference: the largest):\n\n" +
-            md_table(dis, cols)), dict(perfect=perfect, disordered=dis)
+            md_table(perfect, cols[:3]) + "\n\nPerfect: " + scaling(perfect, 128) +
+            f".\n\nJittered lattices (amplitude {tu.JITTER:g} D, 6 steps, alpha0 -> 1.2, "
+            "force_tol_rel 1e-4, max_iter 100000; reference: the largest):\n\n" +
+            md_table(dis, cols) + "\n\nJittered: " + scaling(dis, 16) + "." +
+            "".join(f"\n\nSpread over {sp['seeds']} jitter seeds at {sp['particles']} "
+                    f"particles: {sp['spread']:.3g} of max p (largest deviation of one "
+                    f"seed's curve from the mean curve; {sp['wall_s']:.3g} s per curve)."
+                    for sp in spreads)), dict(perfect=perfect, disordered=dis,
+                                              spreads=spreads)
 
 
 def knob_tolerance(cfg, figdir):
@@ -231,7 +257,9 @@ def knob_tolerance(cfg, figdir):
                   title="FIRE force tolerance")
     n = 2 * cfg["tol_cells"] ** 3
     cols = [("label", "force_tol_rel"), ("wall_s", "wall [s] per curve"),
-            ("err_p", "max abs(dp) / max p"), ("not_converged", "steps not converged")]
+            ("err_p", "max abs(dp) / max p"),
+            ("diff_next", "same vs the next tighter tolerance"),
+            ("not_converged", "steps not converged")]
     return f"Jittered BCC, {n} particles, 6 steps alpha0 -> 1.2:\n\n" + md_table(rows, cols), rows
 
 

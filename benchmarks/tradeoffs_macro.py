@@ -182,9 +182,10 @@ def dt_safety_study(factors=(0.2, 0.4, 0.6, 0.8, 0.95), reference=0.1, t_end=60e
 
 
 def porosity_table_study(n_tables=(64, 128, 256, 512, 1024, 2048), t_end=60e-6,
-                         interval=0.5e-6):
-    """Algorithm 1 by PCHIP tables of n_table knots against the exact (bracketed) solve."""
-    run = partial(_scene_run, t_end, interval)
+                         interval=0.5e-6, rve=None, law_resolver=None):
+    """Algorithm 1 by PCHIP tables of n_table knots against the exact (bracketed) solve;
+    specimen law ``rve`` (default Carroll-Holt; a law file needs ``law_resolver``)."""
+    run = partial(_scene_run, t_end, interval, rve=rve, law_resolver=law_resolver)
     return sweep([(f"table {n}", dict(porosity_solver="table", n_table=n)) for n in n_tables],
                  ("solve", dict(porosity_solver="solve")), run=run)
 
@@ -320,3 +321,18 @@ def law_impact_study(laws, folder, t_end=60e-6, interval=0.5e-6):
     run = partial(_scene_run, t_end, interval)
     return sweep([case(k, v) for k, v in laws.items()],
                  case("closed-form table 801", reference_bcc_law()), run=run)
+
+
+def bcc_law_file(folder, kind="chebyshev", order=12):
+    """(path, resolver): the BCC law fitted as ``kind``/``order`` saved in ``folder``,
+    and a law resolver for scenes that name it."""
+    from pathlib import Path
+
+    from coupling.resolve import make_resolver
+
+    alpha, p = bcc_curve()
+    law, _ = fit_bcc(kind, order, alpha, p)
+    path = Path(folder) / f"bcc_{kind}_{order}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    law.save(path)
+    return str(path), make_resolver(Path(folder) / "cache")

@@ -78,7 +78,7 @@ def perfect_size_study(cells=(1, 2, 4, 8, 12, 16, 20), steps=10, alpha_min=1.1):
 
 
 def disordered_size_study(cells=(1, 2, 3, 4, 6), steps=6, alpha_min=1.2, tol=1e-4,
-                          max_iter=20_000):
+                          max_iter=100_000):
     """Jittered lattices of growing size; reference = the largest. Rows of particles,
     error, wall time [s], non-converged steps."""
     _warm_up()
@@ -99,7 +99,8 @@ def disordered_size_study(cells=(1, 2, 3, 4, 6), steps=6, alpha_min=1.2, tol=1e-
 def tolerance_study(tols=(1e-1, 1e-2, 1e-3, 1e-4, 1e-5), reference=1e-7, cells=4, steps=6,
                     alpha_min=1.2, max_iter=100_000):
     """Relaxation tolerance force_tol_rel on one jittered packing; reference = the
-    tightest. Rows of tolerance, error, wall time [s], non-converged steps."""
+    tightest. Rows of tolerance, error, difference to the next tighter tolerance's
+    curve, wall time [s], non-converged steps."""
     _warm_up()
     pk = packing_for(cells, disordered=True)
     out = []
@@ -111,6 +112,8 @@ def tolerance_study(tols=(1e-1, 1e-2, 1e-3, 1e-4, 1e-5), reference=1e-7, cells=4
     p_ref = out[-1][1].pressure
     return [dict(label=f"{tol:g}" + (" (reference)" if i == len(out) - 1 else ""),
                  err_p=curve_error(cv.pressure, p_ref), wall_s=wall,
+                 diff_next=(curve_error(cv.pressure, out[i + 1][1].pressure)
+                            if i + 1 < len(out) else None),
                  not_converged=len(cv.provenance["not_converged"]))
             for i, (tol, cv, wall) in enumerate(out)]
 
@@ -143,3 +146,20 @@ def lammps_vs_dem(cells=4, steps=6, alpha_min=1.2, tol=1e-4):
                                    f"{backend}", err_p=curve_error(curve.pressure, ref),
                              wall_s=wall, pressure=curve.pressure.copy()))
     return rows
+
+
+def seed_spread(cells=4, seeds=(1, 2, 3, 4), steps=6, alpha_min=1.2, tol=1e-4,
+                max_iter=100_000):
+    """Spread of p(alpha) over jitter realisations of one size: the largest
+    curve_error of any seed's curve against the mean curve, and the mean wall [s]."""
+    _warm_up()
+    proto = CompressionProtocol(alpha_min=alpha_min, steps=steps, force_tol_rel=tol,
+                                max_iter=max_iter)
+    curves, walls = [], []
+    for s in seeds:
+        curve, wall = timed_compress(packing_for(cells, disordered=True, seed=s), proto)
+        curves.append(curve.pressure)
+        walls.append(wall)
+    mean = np.mean(curves, axis=0)
+    return {"particles": 2 * int(cells) ** 3, "seeds": len(seeds),
+            "spread": max(curve_error(c, mean) for c in curves), "wall_s": float(np.mean(walls))}
