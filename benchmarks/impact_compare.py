@@ -12,6 +12,7 @@ largest absolute and relative differences of each against the stored file.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -32,12 +33,14 @@ def run(mode="solve", t_end=150e-6, every=0.1e-6):
     times = np.arange(1, int(round(t_end / every)) + 1) * every
     u = np.empty(times.size)
     t0 = time.perf_counter()
+    c0 = time.process_time()
     for j, t in enumerate(times):
         sim.advance_to(t)
         u[j] = sim.x[node] - sim.X[node]
     wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0
     out = {f: np.array(getattr(sim, f)) for f in FIELDS}
-    out.update(times=times, u=u, wall=wall, steps=sim.steps)
+    out.update(times=times, u=u, wall=wall, cpu=cpu, steps=sim.steps)
     return out
 
 
@@ -48,7 +51,8 @@ def main():
     ap.add_argument("--mode", default="solve", choices=("solve", "table"))
     args = ap.parse_args()
     res = run(args.mode)
-    print(f"wall {res['wall']:.2f} s, {res['steps']} steps, "
+    print(f"wall {res['wall']:.2f} s (CPU {res['cpu']:.2f} s, load {os.getloadavg()[0]:.1f}), "
+          f"{res['steps']} steps, "
           f"final interface displacement {res['u'][-1] * 1e3:.6f} mm")
     if args.what == "save":
         np.savez(args.path, **res)

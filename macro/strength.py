@@ -125,7 +125,7 @@ def j2_flow_stress(params, eps_p):
 
 
 @njit(cache=True)
-def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n, rate_prev):
+def _solve_dep(sigma0, eps0, epsdot0, n, m, sig_tr, mu, eps_pn, rate_scale, g_n, rate_prev):
     """Plastic increment dep > 0 solving the backward-Euler consistency condition (Eqs. 18-19)
 
         f = sig_tr - 3 mu dep - g(eps_pn + dep) (dep / rate_scale + 1)^(1/m) = 0,
@@ -137,18 +137,17 @@ def _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n, rate_prev):
     [1/s] (u = log(1 + rate_prev / epsdot0), the warm start: 2-3 iterations on a flowing
     element instead of 6-7 from u_hi) when it lies inside (0, u_hi), else from u_hi;
     Newton steps that leave the bracket are replaced by bisection. Returns NaN if not
-    converged.
+    converged. Scalars only (sigma0 [Pa], eps0, epsdot0 [1/s], n, m of Eqs. 18-19): an
+    array argument would cost a reference-count increment and decrement per call.
     """
-    sigma0 = params[J2_SIGMA0]
-    eps0 = params[J2_EPS0]
-    inv_n = 1.0 / params[J2_N]
-    inv_m = 1.0 / params[J2_M]
+    inv_n = 1.0 / n
+    inv_m = 1.0 / m
     ftol = 1e-13 * sig_tr
     lo = 0.0
     hi = math.log1p((sig_tr - g_n) / (3.0 * mu * rate_scale))
     u = hi
     if rate_prev > 0.0:
-        u_warm = math.log1p(rate_prev / params[J2_EPSDOT0])
+        u_warm = math.log1p(rate_prev / epsdot0)
         if u_warm < hi:
             u = u_warm
     for _ in range(_MAX_ITER):
@@ -191,6 +190,11 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
         return nan, nan, nan
     if not (math.isfinite(dt) and math.isfinite(mu)):
         return nan, nan, nan
+    sigma0 = params[J2_SIGMA0]
+    eps0 = params[J2_EPS0]
+    epsdot0 = params[J2_EPSDOT0]
+    n = params[J2_N]
+    m = params[J2_M]
     fp1 = state[J2_FP1]
     fp2 = state[J2_FP2]
     fp3 = state[J2_FP3]
@@ -204,7 +208,7 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
     t2 = 2.0 * mu * (e2 - em)
     t3 = 2.0 * mu * (e3 - em)
     sig_tr = math.sqrt(1.5 * (t1 * t1 + t2 * t2 + t3 * t3))
-    g_n = j2_flow_stress(params, eps_pn)
+    g_n = sigma0 * (eps_pn / eps0 + 1.0) ** (1.0 / n)  # j2_flow_stress, Eq. 19
     inv_j = 1.0 / (F11 * F22 * F33)
     if sig_tr <= g_n:
         state[J2_EPS_P_RATE] = 0.0
@@ -213,8 +217,9 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
         state[J2_SIGMA_EQ] = sig_tr
         state[J2_DW_P] = 0.0
         return t1 * inv_j, t2 * inv_j, t3 * inv_j
-    rate_scale = params[J2_EPSDOT0] * dt
-    dep = _solve_dep(params, sig_tr, mu, eps_pn, rate_scale, g_n, state[J2_EPS_P_RATE])
+    rate_scale = epsdot0 * dt
+    dep = _solve_dep(sigma0, eps0, epsdot0, n, m, sig_tr, mu, eps_pn, rate_scale, g_n,
+                     state[J2_EPS_P_RATE])
     if not math.isfinite(dep):
         return nan, nan, nan
     # radial return and exponential update of F^p (Eq. 17), traceless exponent
@@ -230,7 +235,7 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
     state[J2_EPS_P] = eps_pn + dep
     state[J2_EPS_P_RATE] = dep / dt
     state[J2_G_N] = g_n
-    state[J2_G] = j2_flow_stress(params, eps_pn + dep)
+    state[J2_G] = sigma0 * ((eps_pn + dep) / eps0 + 1.0) ** (1.0 / n)
     state[J2_SIGMA_EQ] = sig
     state[J2_DW_P] = sig * dep
     return scale * t1 * inv_j, scale * t2 * inv_j, scale * t3 * inv_j
