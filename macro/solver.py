@@ -27,7 +27,18 @@ from numba import njit
 
 from macro.bodies import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_SPECIMEN
 from macro.eos.elastic import hencky_elastic_stress
-from macro.eos.mie_gruneisen import mie_gruneisen_update
+from macro.eos.mie_gruneisen import (
+    MG_C0,
+    MG_E,
+    MG_GAMMA0,
+    MG_J,
+    MG_MU,
+    MG_P,
+    MG_RHO0,
+    MG_S,
+    mie_gruneisen_step,
+    mie_gruneisen_update,
+)
 from macro.specimen import specimen_update
 from macro.viscosity import damped_stable_factor, lew_viscous_stress, viscous_damping_ratio
 
@@ -98,9 +109,28 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
             return 0.0
         J = f11 * f22
         rho0 = body_rho0[b]
-        # the initial pass (dt = 0) evaluates the material at rest with a nominal step
-        s11, s22, s33, c = material_update(body_kind[b], body_params[b], state[e], rho0,
-                                           f11, f22, 1.0, dt if dt > 0.0 else 1e-12)
+        # the initial pass (dt = 0) evaluates the material at rest with a nominal step.
+        # Elastic and Mie-Gruneisen bodies are dispatched here on scalars: passing row
+        # views (body_params[b], state[e]) into a kernel costs two reference-count
+        # increments/decrements per element (half the time of an elastic element).
+        kind = body_kind[b]
+        if kind == MAT_ELASTIC:
+            lam = body_params[b, 0]
+            mu = body_params[b, 1]
+            s11, s22, s33 = hencky_elastic_stress(lam, mu, f11, f22, 1.0)
+            c = hencky_wave_speed(lam, mu, rho0, f11, f22, 1.0, s11)
+        elif kind == MAT_MIE_GRUNEISEN:
+            s11, s22, s33, c, e_new, J_new, p_new = mie_gruneisen_step(
+                body_params[b, MG_RHO0], body_params[b, MG_C0], body_params[b, MG_S],
+                body_params[b, MG_GAMMA0], body_params[b, MG_MU], state[e, MG_E],
+                state[e, MG_J], state[e, MG_P], f11, f22, 1.0)
+            if not math.isnan(J_new):
+                state[e, MG_E] = e_new
+                state[e, MG_J] = J_new
+                state[e, MG_P] = p_new
+        else:
+            s11, s22, s33, c = material_update(kind, body_params[b], state[e], rho0,
+                                               f11, f22, 1.0, dt if dt > 0.0 else 1e-12)
         cL = c / J
         zeta = 0.0
         Cv = body_visc[b]

@@ -45,6 +45,7 @@ __all__ = [
     "mie_gruneisen_state_size",
     "mie_gruneisen_initial_state",
     "mie_gruneisen_update",
+    "mie_gruneisen_step",
     "mie_gruneisen_update_reference",
     "mie_gruneisen_reference_curve",
     "mie_gruneisen_pressure",
@@ -112,10 +113,15 @@ def mie_gruneisen_reference_curve(params, J):
     The principal Hugoniot for eta = 1 - J >= 0, its s = 0 linearisation in tension.
     NaN at or beyond the Hugoniot's pole s eta >= 1.
     """
-    rho0 = params[MG_RHO0]
-    k0 = rho0 * params[MG_C0] ** 2
+    return _reference_curve(params[MG_RHO0], params[MG_C0], params[MG_S], J)
+
+
+@njit(cache=True)
+def _reference_curve(rho0, c0, s_hug, J):
+    """:func:`mie_gruneisen_reference_curve` from scalars (rho0 [kg/m3], c0 [m/s], s)."""
+    k0 = rho0 * c0 ** 2
     eta = 1.0 - J
-    s = params[MG_S] if eta >= 0.0 else 0.0
+    s = s_hug if eta >= 0.0 else 0.0
     d = 1.0 - s * eta
     if not d > 0.0:
         return math.nan, math.nan, math.nan, math.nan
@@ -149,24 +155,37 @@ def mie_gruneisen_update(params, state, F11, F22, F33):
     <= 0, the Hugoniot pole, a vanishing energy denominator) give NaN everywhere and leave
     the state untouched; the caller checks finiteness.
     """
+    s11, s22, s33, c, e1, J, p1 = mie_gruneisen_step(
+        params[MG_RHO0], params[MG_C0], params[MG_S], params[MG_GAMMA0], params[MG_MU],
+        state[MG_E], state[MG_J], state[MG_P], F11, F22, F33)
+    if not math.isnan(J):  # NaN J marks the early (invalid input) returns
+        state[MG_E] = e1
+        state[MG_J] = J
+        state[MG_P] = p1
+    return s11, s22, s33, c
+
+
+@njit(cache=True)
+def mie_gruneisen_step(rho0, c0, s_hug, gamma0, mu, e0, J0, p0, F11, F22, F33):
+    """:func:`mie_gruneisen_update` on scalars: params (rho0 [kg/m3], c0 [m/s], s, Gamma0,
+    mu [Pa]) and the state (e0 [J/kg], J0, p0 [Pa]) in, (s11, s22, s33, c, e1, J, p1)
+    out, all NaN on invalid input. Scalars only, so the solver's element loop calls it
+    without array reference counting.
+    """
     nan = math.nan
     if not (F11 > 0.0 and F22 > 0.0 and F33 > 0.0):
-        return nan, nan, nan, nan
-    rho0 = params[MG_RHO0]
-    mu = params[MG_MU]
-    B = params[MG_GAMMA0] * rho0
+        return nan, nan, nan, nan, nan, nan, nan
+    B = gamma0 * rho0
     J = F11 * F22 * F33
-    p_r, e_r, dp_r, de_r = mie_gruneisen_reference_curve(params, J)
+    p_r, e_r, dp_r, de_r = _reference_curve(rho0, c0, s_hug, J)
     if not math.isfinite(p_r):
-        return nan, nan, nan, nan
+        return nan, nan, nan, nan, nan, nan, nan
     # trapezoidal energy update, closed form (p linear in e)
-    e0 = state[MG_E]
-    p0 = state[MG_P]
-    dv = (J - state[MG_J]) / rho0
+    dv = (J - J0) / rho0
     A = p_r - B * e_r
     den = 1.0 + 0.5 * B * dv
     if not den > 0.0:
-        return nan, nan, nan, nan
+        return nan, nan, nan, nan, nan, nan, nan
     e1 = (e0 - 0.5 * (p0 + A) * dv) / den
     p1 = A + B * e1
     # Hencky deviator, Kirchhoff then Cauchy
@@ -183,10 +202,7 @@ def mie_gruneisen_update(params, state, F11, F22, F33):
     if cb2 < 0.0:
         cb2 = 0.0
     c = math.sqrt(cb2 + (4.0 / 3.0 * mu + abs(t1)) / rho0)
-    state[MG_E] = e1
-    state[MG_J] = J
-    state[MG_P] = p1
-    return -p1 + t1 / J, -p1 + t2 / J, -p1 + t3 / J, c
+    return -p1 + t1 / J, -p1 + t2 / J, -p1 + t3 / J, c, e1, J, p1
 
 
 def mie_gruneisen_update_reference(params, state, F11, F22, F33):
