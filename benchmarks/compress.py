@@ -21,6 +21,7 @@ Sizes are rounded to the nearest 2 n^3 (BCC cells).
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
@@ -74,10 +75,12 @@ def run(sizes, steps: int, tol: float, mpi: bool) -> list[dict]:
         finally:
             restore()
         row["dem_iter"] = counter["iterations"]
+        row["dem_not_converged"] = len(ours.provenance["not_converged"])
         t = time.perf_counter()
         lmp1 = compress_lammps(packing, law, prot, ranks=1)
         row["lmp1_s"] = time.perf_counter() - t
         row["lmp1_iter"] = int(sum(lmp1.provenance["iterations"]))
+        row["lmp1_not_converged"] = len(lmp1.provenance["not_converged"])
         row["max_rel_dp"] = float(np.max(np.abs(lmp1.pressure - ours.pressure)
                                          / np.abs(ours.pressure)))
         if mpi:
@@ -89,6 +92,7 @@ def run(sizes, steps: int, tol: float, mpi: bool) -> list[dict]:
                                                  / np.abs(lmp1.pressure)))
         rows.append(row)
         _print_row(row)
+        sys.stdout.flush()
     return rows
 
 
@@ -96,14 +100,15 @@ def _print_row(r: dict) -> None:
     n = r["n"]
     dem_rate = r["dem_iter"] * n / r["dem_s"]
     l1_rate = r["lmp1_iter"] * n / r["lmp1_s"]
-    print(f"N = {n}")
+    print(f"N = {n}", flush=True)
     print(f"  ours (numba DEM)  : {r['dem_s']:8.2f} s/curve, {r['dem_iter']:7d} iterations, "
           f"{dem_rate:10.3e} particle-force evaluations/s")
     print(f"  LAMMPS 1 rank     : {r['lmp1_s']:8.2f} s/curve, {r['lmp1_iter']:7d} iterations, "
           f"{l1_rate:10.3e} particle-force evaluations/s")
     print(f"  ratio ours/LAMMPS : wall {r['dem_s'] / r['lmp1_s']:.3f}, "
           f"per evaluation {(r['dem_s'] / max(r['dem_iter'], 1)) / (r['lmp1_s'] / max(r['lmp1_iter'], 1)):.3f}")
-    print(f"  max |p_LAMMPS - p_ours| / p_ours = {r['max_rel_dp']:.2e}")
+    print(f"  max |p_LAMMPS - p_ours| / p_ours = {r['max_rel_dp']:.2e}; points not converged:"
+          f" ours {r['dem_not_converged']}, LAMMPS {r['lmp1_not_converged']}")
     if "lmp2_s" in r:
         l2_rate = r["lmp2_iter"] * n / r["lmp2_s"]
         print(f"  LAMMPS 2 ranks    : {r['lmp2_s']:8.2f} s/curve, {r['lmp2_iter']:7d} "
