@@ -57,17 +57,35 @@ def ch_simple_pressure(params, alpha):
 @njit(cache=True)
 def ch_simple_dpdalpha(params, alpha):
     """dp/dalpha [Pa] of the simplified law: -(2/3) Y / (alpha (alpha - 1))."""
-    Y = params[1]
+    return ch_simple_dpdalpha_scalar(params[1], alpha)
+
+
+@njit(cache=True)
+def ch_simple_dpdalpha_scalar(Y, alpha):
+    """:func:`ch_simple_dpdalpha` from the matrix yield stress Y [Pa] (a scalar kernel:
+    no array argument, so no reference counting in the porosity solve's loop)."""
     if alpha <= 1.0:
         return -np.inf
     return -(2.0 / 3.0) * Y / (alpha * (alpha - 1.0))
 
 
 @njit(cache=True)
+def ch_simple_critical_pressure(Y, a0):
+    """p_crit = (2/3) Y ln(alpha0 / (alpha0 - 1)) [Pa] (Eq. 27), where crushing starts."""
+    return (2.0 / 3.0) * Y * math.log(a0 / (a0 - 1.0))
+
+
+@njit(cache=True)
 def ch_simple_alpha(params, p):
     """alpha(p) of Eq. 26: alpha0 for p <= p_crit, else 1/(1 - exp(-3p/(2Y)))."""
     Y, a0 = params[1], params[2]
-    p_crit = (2.0 / 3.0) * Y * math.log(a0 / (a0 - 1.0))
+    return ch_simple_alpha_scalar(Y, a0, ch_simple_critical_pressure(Y, a0), p)
+
+
+@njit(cache=True)
+def ch_simple_alpha_scalar(Y, a0, p_crit, p):
+    """:func:`ch_simple_alpha` from scalars: Y [Pa], alpha0, p_crit [Pa] of
+    :func:`ch_simple_critical_pressure` (hoisted out of loops by the caller), p [Pa]."""
     if p <= p_crit:
         return a0
     return 1.0 / (-math.expm1(-1.5 * p / Y))

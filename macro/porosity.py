@@ -43,7 +43,16 @@ from numba import njit
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from macro.crush import crush_alpha, crush_alpha0, crush_dpdalpha, crush_pressure
+from macro.crush import (
+    ch_simple_alpha_scalar,
+    ch_simple_critical_pressure,
+    ch_simple_dpdalpha_scalar,
+    crush_alpha,
+    crush_alpha0,
+    crush_dpdalpha,
+    crush_pressure,
+)
+from macro.crush_kinds import KIND_CH_SIMPLE
 from macro.eos.born_meyer import born_meyer_k0, check_born_meyer_params
 from macro.eos.porous_hugoniot import (
     hugoniot_vs_limit,
@@ -174,7 +183,10 @@ def _loading_tangent(ep, kind, law, J, p, alpha, v_s):
     dP = _hugoniot_dpdv(ep, v_s)
     dA = 0.0
     if alpha < ep[EP_ALPHA0] and alpha > 1.0:
-        dpa = crush_dpdalpha(kind, law, alpha)
+        if kind == KIND_CH_SIMPLE:  # scalar kernel: no array refcount (same value)
+            dpa = ch_simple_dpdalpha_scalar(law[1], alpha)
+        else:
+            dpa = crush_dpdalpha(kind, law, alpha)
         if dpa != 0.0 and math.isfinite(dpa):
             dA = 1.0 / dpa
     return -J * ep[EP_V0] * dP / (alpha + v_s * dA * dP)
@@ -184,6 +196,14 @@ def _loading_tangent(ep, kind, law, J, p, alpha, v_s):
 def _loading_residual(ep, kind, law, J, v):
     p = _hugoniot_p(ep, v)
     return crush_alpha(kind, law, p) * v - J * ep[EP_V0]
+
+
+@njit(cache=True)
+def _loading_residual_ch(v0, vs0, Q, q, Y, a0, p_crit, J, v):
+    """:func:`_loading_residual` of the simplified Carroll-Holt law on scalars (the same
+    value; no array arguments, so no reference counting inside the solve's loop)."""
+    p = porous_hugoniot_pressure(v, v0, vs0, Q, q)
+    return ch_simple_alpha_scalar(Y, a0, p_crit, p) * v - J * v0
 
 
 @njit(cache=True)
@@ -199,22 +219,41 @@ def loading_solve(ep, kind, law, J, vs_lo, vs_hi):
     v0 = ep[EP_V0]
     Jv0 = J * v0
     vlim = ep[EP_VSLIM] * (1.0 + 1e-12)
+    # the simplified Carroll-Holt law (the paper's) runs on scalar kernels
+    ch = kind == KIND_CH_SIMPLE
+    vs0 = ep[EP_VS0]
+    Q = ep[EP_Q]
+    q = ep[EP_QEXP]
+    Y = 0.0
+    a0c = 0.0
+    p_crit = 0.0
+    if ch:
+        Y = law[1]
+        a0c = law[2]
+        p_crit = ch_simple_critical_pressure(Y, a0c)
     if ep[EP_JSTAR] < 1.0 and J >= ep[EP_JSTAR]:
         p = ep[EP_PSTAR] * (1.0 - J) / (1.0 - ep[EP_JSTAR])
-        alpha = crush_alpha(kind, law, p)
+        if ch:
+            alpha = ch_simple_alpha_scalar(Y, a0c, p_crit, p)
+        else:
+            alpha = crush_alpha(kind, law, p)
         return p, alpha, Jv0 / alpha, 0, STATUS_OK
     if Jv0 <= vlim:
         return np.nan, np.nan, np.nan, 0, STATUS_BEYOND_POLE
     ftol = 0.5 * ep[EP_RTOL] * Jv0
     a = max(vs_lo, vlim, Jv0 / ep[EP_ALPHA0])
     b = min(vs_hi, Jv0)
-    fa = _loading_residual(ep, kind, law, J, a) if a < b else 1.0
-    fb = _loading_residual(ep, kind, law, J, b) if a < b else -1.0
+    fa = (_loading_residual_ch(v0, vs0, Q, q, Y, a0c, p_crit, J, a) if ch
+              else _loading_residual(ep, kind, law, J, a)) if a < b else 1.0
+    fb = (_loading_residual_ch(v0, vs0, Q, q, Y, a0c, p_crit, J, b) if ch
+              else _loading_residual(ep, kind, law, J, b)) if a < b else -1.0
     if not (fa <= 0.0 and fb >= 0.0):
         a = max(vlim, Jv0 / ep[EP_ALPHA0])
         b = Jv0
-        fa = _loading_residual(ep, kind, law, J, a)
-        fb = _loading_residual(ep, kind, law, J, b)
+        fa = (_loading_residual_ch(v0, vs0, Q, q, Y, a0c, p_crit, J, a) if ch
+              else _loading_residual(ep, kind, law, J, a))
+        fb = (_loading_residual_ch(v0, vs0, Q, q, Y, a0c, p_crit, J, b) if ch
+              else _loading_residual(ep, kind, law, J, b))
         if not (fa <= 0.0 and fb >= 0.0):
             if fa > 0.0:
                 return np.nan, np.nan, np.nan, 0, STATUS_BEYOND_POLE
@@ -232,7 +271,8 @@ def loading_solve(ep, kind, law, J, vs_lo, vs_hi):
         x = (a * fb - b * fa) / (fb - fa)
         if not (a < x < b):
             x = 0.5 * (a + b)
-        fx = _loading_residual(ep, kind, law, J, x)
+        fx = (_loading_residual_ch(v0, vs0, Q, q, Y, a0c, p_crit, J, x) if ch
+              else _loading_residual(ep, kind, law, J, x))
         if not math.isfinite(fx):
             return np.nan, np.nan, np.nan, it, STATUS_NONFINITE
         if fx < 0.0:
@@ -252,7 +292,10 @@ def loading_solve(ep, kind, law, J, vs_lo, vs_hi):
     if abs(fx) > ftol and b - a > ftol:
         return np.nan, np.nan, np.nan, it, STATUS_NO_CONVERGENCE
     p = _hugoniot_p(ep, x)
-    alpha = crush_alpha(kind, law, p)
+    if ch:
+        alpha = ch_simple_alpha_scalar(Y, a0c, p_crit, p)
+    else:
+        alpha = crush_alpha(kind, law, p)
     return p, alpha, Jv0 / alpha, it, STATUS_OK
 
 
