@@ -128,9 +128,11 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
                 state[e, MG_E] = e_new
                 state[e, MG_J] = J_new
                 state[e, MG_P] = p_new
+        elif kind == MAT_SPECIMEN:
+            s11, s22, s33, c = specimen_update(body_params[b], state[e], f11, f22, 1.0,
+                                               dt if dt > 0.0 else 1e-12)
         else:
-            s11, s22, s33, c = material_update(kind, body_params[b], state[e], rho0,
-                                               f11, f22, 1.0, dt if dt > 0.0 else 1e-12)
+            s11, s22, s33, c = math.nan, math.nan, math.nan, math.nan
         cL = c / J
         zeta = 0.0
         Cv = body_visc[b]

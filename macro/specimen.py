@@ -35,7 +35,23 @@ from macro import porosity as _por
 from macro.crush_kinds import KIND_CH_FULL, KIND_CH_SIMPLE
 from macro.moduli import porous_shear_modulus
 from macro.porosity import porosity_update
-from macro.strength import J2_EPS_P, J2_EPS_P_RATE, J2_G, J2_G_N, j2_update
+from macro.strength import (
+    J2_DW_P,
+    J2_EPS0,
+    J2_EPS_P,
+    J2_EPS_P_RATE,
+    J2_EPSDOT0,
+    J2_FP1,
+    J2_FP2,
+    J2_FP3,
+    J2_G,
+    J2_G_N,
+    J2_M,
+    J2_N,
+    J2_SIGMA0,
+    J2_SIGMA_EQ,
+    j2_step,
+)
 from macro.thermal import T0_ROOM_K, plastic_heating_increment, shock_heating_increment
 
 # params layout (header, then the porosity eos params, the crush law params, J2 params)
@@ -77,11 +93,9 @@ def specimen_update(params, state, F11, F22, F33, dt):
     j0 = int(params[SP_J2_OFF])
     ep = params[e0:e0 + int(params[SP_EOS_N])]
     law = params[l0:l0 + int(params[SP_LAW_N])]
-    j2p = params[j0:j0 + int(params[SP_J2_N])]
     kind = int(params[SP_KIND])
     ns = int(params[SP_J2_STATE])
     por = state[0:ns]
-    j2s = state[ns:]
     alpha_n = por[_por.ST_ALPHA]
     p, K_t = porosity_update(ep, kind, law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
@@ -91,7 +105,23 @@ def specimen_update(params, state, F11, F22, F33, dt):
     if phi < 0.0:
         phi = 0.0
     mu = porous_shear_modulus(params[SP_MU_S], params[SP_NU_S], phi)
-    d11, d22, d33 = j2_update(j2p, j2s, F11, F22, F33, dt, mu)
+    # J2 on scalars read from / written to the rows in place (no row views: each view
+    # costs a reference-count increment and decrement)
+    (ok, d11, d22, d33, fp1, fp2, fp3, eps_p, rate, g_n, g, sig_eq, dw_p) = j2_step(
+        params[j0 + J2_SIGMA0], params[j0 + J2_EPS0], params[j0 + J2_EPSDOT0],
+        params[j0 + J2_N], params[j0 + J2_M], state[ns + J2_FP1], state[ns + J2_FP2],
+        state[ns + J2_FP3], state[ns + J2_EPS_P], state[ns + J2_EPS_P_RATE],
+        F11, F22, F33, dt, mu)
+    if ok:
+        state[ns + J2_FP1] = fp1
+        state[ns + J2_FP2] = fp2
+        state[ns + J2_FP3] = fp3
+        state[ns + J2_EPS_P] = eps_p
+        state[ns + J2_EPS_P_RATE] = rate
+        state[ns + J2_G_N] = g_n
+        state[ns + J2_G] = g
+        state[ns + J2_SIGMA_EQ] = sig_eq
+        state[ns + J2_DW_P] = dw_p
     rho0 = params[SP_RHO0]
     rho = rho0 / J
     kt = K_t if K_t > 0.0 else 0.0
@@ -102,8 +132,9 @@ def specimen_update(params, state, F11, F22, F33, dt):
         its = int(params[SP_TS])
         T_n = params[SP_T0] + state[itp] + state[its]
         if flags & HEAT_PLASTIC:
-            state[itp] += plastic_heating_increment(j2s[J2_G_N], j2s[J2_G], j2s[J2_EPS_P_RATE],
-                                                    dt, rho0, params[SP_CP])
+            state[itp] += plastic_heating_increment(state[ns + J2_G_N], state[ns + J2_G],
+                                                    state[ns + J2_EPS_P_RATE], dt, rho0,
+                                                    params[SP_CP])
         if flags & HEAT_SHOCK and (alpha < alpha_n or por[_por.ST_DENSE] != 0.0):
             state[its] += shock_heating_increment(por[_por.ST_VS], por[_por.ST_VSMIN_PREV], T_n,
                                                   ep[_por.EP_V0], ep[_por.EP_VS0], ep[_por.EP_Q],

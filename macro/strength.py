@@ -45,6 +45,7 @@ __all__ = [
     "j2_initial_state",
     "j2_flow_stress",
     "j2_update",
+    "j2_step",
     "j2_update_reference",
 ]
 
@@ -182,23 +183,44 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
     solved by a safeguarded Newton-bisection iteration. Invalid input (a stretch <= 0,
     dt <= 0, mu < 0, non-finite values) or a failed solve gives NaN in all three
     components and leaves the state untouched; the caller checks finiteness.
+    The work is done by :func:`j2_step` on scalars.
+    """
+    (ok, d11, d22, d33, fp1, fp2, fp3, eps_p, rate, g_n, g, sig_eq, dw_p) = j2_step(
+        params[J2_SIGMA0], params[J2_EPS0], params[J2_EPSDOT0], params[J2_N], params[J2_M],
+        state[J2_FP1], state[J2_FP2], state[J2_FP3], state[J2_EPS_P], state[J2_EPS_P_RATE],
+        F11, F22, F33, dt, mu)
+    if ok:
+        state[J2_FP1] = fp1
+        state[J2_FP2] = fp2
+        state[J2_FP3] = fp3
+        state[J2_EPS_P] = eps_p
+        state[J2_EPS_P_RATE] = rate
+        state[J2_G_N] = g_n
+        state[J2_G] = g
+        state[J2_SIGMA_EQ] = sig_eq
+        state[J2_DW_P] = dw_p
+    return d11, d22, d33
+
+
+@njit(cache=True)
+def j2_step(sigma0, eps0, epsdot0, n, m, fp1, fp2, fp3, eps_pn, rate_n, F11, F22, F33, dt,
+            mu):
+    """:func:`j2_update` on scalars (no arrays, so no reference counting per call).
+
+    In: the params (sigma0 [Pa], eps0, epsdot0 [1/s], n, m), the state before the step
+    (F^p diagonal, eps^p_n, the last plastic rate [1/s]), F, dt [s], mu [Pa].
+    Out: (ok, d11, d22, d33, F^p_1, F^p_2, F^p_3, eps^p, rate, g_n, g, sigma_eq, dw_p),
+    the new state values in the order of the J2_* row layout; ok False (and NaN
+    everywhere) on invalid input or a failed solve.
     """
     nan = math.nan
+    bad = (False, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan)
     if not (F11 > 0.0 and F22 > 0.0 and F33 > 0.0 and dt > 0.0 and mu >= 0.0):
-        return nan, nan, nan
+        return bad
     if not (math.isfinite(F11) and math.isfinite(F22) and math.isfinite(F33)):
-        return nan, nan, nan
+        return bad
     if not (math.isfinite(dt) and math.isfinite(mu)):
-        return nan, nan, nan
-    sigma0 = params[J2_SIGMA0]
-    eps0 = params[J2_EPS0]
-    epsdot0 = params[J2_EPSDOT0]
-    n = params[J2_N]
-    m = params[J2_M]
-    fp1 = state[J2_FP1]
-    fp2 = state[J2_FP2]
-    fp3 = state[J2_FP3]
-    eps_pn = state[J2_EPS_P]
+        return bad
     # elastic predictor in logarithmic strain
     e1 = math.log(F11 / fp1)
     e2 = math.log(F22 / fp2)
@@ -211,17 +233,13 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
     g_n = sigma0 * (eps_pn / eps0 + 1.0) ** (1.0 / n)  # j2_flow_stress, Eq. 19
     inv_j = 1.0 / (F11 * F22 * F33)
     if sig_tr <= g_n:
-        state[J2_EPS_P_RATE] = 0.0
-        state[J2_G_N] = g_n
-        state[J2_G] = g_n
-        state[J2_SIGMA_EQ] = sig_tr
-        state[J2_DW_P] = 0.0
-        return t1 * inv_j, t2 * inv_j, t3 * inv_j
+        return (True, t1 * inv_j, t2 * inv_j, t3 * inv_j, fp1, fp2, fp3, eps_pn, 0.0, g_n,
+                g_n, sig_tr, 0.0)
     rate_scale = epsdot0 * dt
     dep = _solve_dep(sigma0, eps0, epsdot0, n, m, sig_tr, mu, eps_pn, rate_scale, g_n,
-                     state[J2_EPS_P_RATE])
+                     rate_n)
     if not math.isfinite(dep):
-        return nan, nan, nan
+        return bad
     # radial return and exponential update of F^p (Eq. 17), traceless exponent
     k = 1.5 * dep / sig_tr
     a1 = k * t1
@@ -229,16 +247,10 @@ def j2_update(params, state, F11, F22, F33, dt, mu):
     a3 = -(a1 + a2)
     scale = 1.0 - 3.0 * mu * dep / sig_tr
     sig = scale * sig_tr
-    state[J2_FP1] = fp1 * math.exp(a1)
-    state[J2_FP2] = fp2 * math.exp(a2)
-    state[J2_FP3] = fp3 * math.exp(a3)
-    state[J2_EPS_P] = eps_pn + dep
-    state[J2_EPS_P_RATE] = dep / dt
-    state[J2_G_N] = g_n
-    state[J2_G] = sigma0 * ((eps_pn + dep) / eps0 + 1.0) ** (1.0 / n)
-    state[J2_SIGMA_EQ] = sig
-    state[J2_DW_P] = sig * dep
-    return scale * t1 * inv_j, scale * t2 * inv_j, scale * t3 * inv_j
+    g = sigma0 * ((eps_pn + dep) / eps0 + 1.0) ** (1.0 / n)
+    return (True, scale * t1 * inv_j, scale * t2 * inv_j, scale * t3 * inv_j,
+            fp1 * math.exp(a1), fp2 * math.exp(a2), fp3 * math.exp(a3), eps_pn + dep,
+            dep / dt, g_n, g, sig, sig * dep)
 
 
 def j2_update_reference(params, state, F11, F22, F33, dt, mu):
