@@ -260,8 +260,9 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
 
     ranks : 1 runs in this process (the ``lammps`` module); N > 1 runs
             ``mpiexec -n N lmp -in script`` on this machine. Both run the same script.
-    pair  : "lepton" (``pair_style lepton/sphere``, energy expression in radi/radj, any law
-            and any number of materials; relaxed by ``minimize``) or "granular"
+    pair  : "lepton" (``pair_style lepton`` for equal spheres, ``lepton/sphere`` with
+            radi/radj otherwise; any law and any number of materials; relaxed by
+            ``minimize``, FIRE by default, ``minimizer="cg"`` optional) or "granular"
             (``pair_style granular`` ``hertz/material``, HertzLaw only; it has no energy, so
             it is relaxed by damped dynamics and the energy is summed here from the
             relaxed positions with ``law.energy``).
@@ -290,6 +291,8 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
             raise ValueError(f"{name} = {v} is out of range; allowed {lo} < {name} <= {hi}")
     if int(max_retries) != max_retries or max_retries < 1:
         raise ValueError(f"max_retries = {max_retries} is out of range; allowed integer >= 1")
+    if minimizer not in ("fire", "cg"):
+        raise ValueError(f"minimizer = {minimizer!r} is out of range; allowed 'fire' or 'cg'")
     ranks = int(ranks)
     pair_cmds = _pair_commands(law, packing, pair)
     lengths, alpha, n_load = _box_schedule(packing, protocol)
