@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -36,14 +37,23 @@ def _paper(heating="all", record=None, mode="solve", viscosity=None, backend="nu
     return sim, text
 
 
-def timed_run(sim, t_end, writer=None, interval=0.5e-6):
+def timed_run(sim, t_end, writer=None, interval=0.5e-6, cpu=False):
+    """Wall time [s] of the run after compilation (and its CPU time if ``cpu``).
+
+    On the shared machine the CPU time (time.process_time, one thread) is the better
+    measure: it does not count the time the process waits for a core.
+    """
     sim.advance_to(1e-8)  # compile (or load from cache) outside the timing
     t0 = time.perf_counter()
+    c0 = time.process_time()
     if writer is None:
         sim.advance_to(t_end)
     else:
         sim.run(t_end, interval, writer=writer)
-    return time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    if cpu:
+        return wall, time.process_time() - c0
+    return wall
 
 
 def per_material(steps=4000, dt=5e-9):
@@ -51,11 +61,14 @@ def per_material(steps=4000, dt=5e-9):
     out = {}
     for b in sim.bodies:
         body = dataclasses.replace(b, velocity=130.0, fixed_end="back", record=())
-        s = Simulation([body], [], dt=dt)
-        s.advance_to(dt)
-        t0 = time.perf_counter()
-        s.advance_to(dt * (steps + 1))
-        out[b.name] = (time.perf_counter() - t0) / (s.steps - 1) / body.elements * 1e9
+        best = float("inf")
+        for _ in range(3):  # best of 3, CPU time
+            s = Simulation([body], [], dt=dt)
+            s.advance_to(dt)
+            t0 = time.process_time()
+            s.advance_to(dt * (steps + 1))
+            best = min(best, (time.process_time() - t0) / (s.steps - 1) / body.elements * 1e9)
+        out[b.name] = best
     return out
 
 
@@ -109,9 +122,9 @@ def specimen_breakdown(n=100_000, dt=1e-9):
             for name, fn, cols in cases:
                 fn(params, st0[0, cols].copy(), Js[:10], dt)
                 state = st0[0, cols].copy()
-                t0 = time.perf_counter()
+                t0 = time.process_time()
                 fn(params, state, Js, dt)
-                out[(mode, heating, name)] = (time.perf_counter() - t0) / n * 1e9
+                out[(mode, heating, name)] = (time.process_time() - t0) / n * 1e9
     return out
 
 
@@ -121,26 +134,30 @@ def main():
     args = ap.parse_args()
     t_end = 30e-6 if args.quick else 150e-6
 
-    sim, _ = _paper()
-    wall = timed_run(sim, t_end)
-    ne = sim.l0.size
-    print(f"paper scene 130 m/s, {t_end * 1e6:.0f} us: wall {wall:.2f} s, {sim.steps} steps, "
-          f"{ne} elements, {wall / sim.steps / ne * 1e9:.0f} ns per element-step (mean)")
+    print(f"load average {os.getloadavg()[0]:.1f} (2 cores shared)")
+    for heating in ("all", "off"):
+        sim, _ = _paper(heating=heating)
+        wall, cpu = timed_run(sim, t_end, cpu=True)
+        ne = sim.l0.size
+        print(f"paper scene 130 m/s, heating {heating}, {t_end * 1e6:.0f} us: wall {wall:.2f} s, "
+              f"CPU {cpu:.2f} s, {sim.steps} steps, {ne} elements, "
+              f"{cpu / sim.steps / ne * 1e9:.0f} ns CPU per element-step (mean)")
 
     for name, ns in per_material().items():
-        print(f"  {name:<10s} {ns:7.0f} ns per element-step (alone, 130 m/s into a wall)")
+        print(f"  {name:<10s} {ns:7.0f} ns CPU per element-step (alone, 130 m/s into a wall)")
 
-    print("specimen pieces along a monotone compaction (ns per update):")
+    print("specimen pieces along a monotone compaction (ns CPU per update):")
     for (mode, heating, name), ns in specimen_breakdown().items():
         print(f"  porosity {mode:<5s} heating {heating:<3s} {name:<16s} {ns:6.0f}")
 
     t_short = 0.3e-6
     a, _ = _paper()
     b, _ = _paper(backend="reference")
-    wa = timed_run(a, t_short)
-    wb = timed_run(b, t_short)
+    wa = timed_run(a, t_short, cpu=True)[1]
+    wb = timed_run(b, t_short, cpu=True)[1]
     print(f"numba / NumPy reference, {t_short * 1e6:.1f} us ({a.steps} steps): "
-          f"numba {wa / a.steps * 1e6:.1f} us/step, reference {wb / b.steps * 1e6:.0f} us/step,"
+          f"numba {wa / a.steps * 1e6:.1f} us/step, reference {wb / b.steps * 1e6:.0f} us/step"
+          " (CPU),"
           f" ratio {wb / b.steps / (wa / a.steps):.0f}x")
 
     t_opt = min(t_end, 60e-6)
@@ -163,14 +180,15 @@ def main():
                 s, text = _paper(**kw)
                 if label.startswith("file"):
                     with ResultsWriter(Path(d) / "r.h5", s, scene_text=text) as w:
-                        wall = timed_run(s, t_opt, writer=w)
+                        wall = timed_run(s, t_opt, writer=w, cpu=True)[1]
                 else:
-                    wall = timed_run(s, t_opt)
+                    wall = timed_run(s, t_opt, cpu=True)[1]
                 best[label] = min(best[label], wall)
     w0 = best["base (heating off, no file)"]
-    print(f"optional pieces over {t_opt * 1e6:.0f} us, best of {repeats} interleaved runs:")
+    print(f"optional pieces over {t_opt * 1e6:.0f} us, CPU s, best of {repeats} interleaved runs:")
     for label, w in best.items():
         print(f"  {label:<28s} {w:.2f} s ({(w / w0 - 1) * 100:+.0f} %)")
+
 
 if __name__ == "__main__":
     main()
