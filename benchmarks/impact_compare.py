@@ -7,6 +7,12 @@
 the plunger-specimen interface displacement every 0.1 us [m], the wall time after
 compilation, and the final node and element fields. ``check`` reruns it and prints the
 largest absolute and relative differences of each against the stored file.
+
+    .venv/bin/python benchmarks/impact_compare.py table-error
+
+compares the porosity table (PCHIP) run with the solve run and the specimen mesh
+refinement 100 -> 200 -> 400 elements (the discretisation error of the interface
+displacement that the table's error is to be compared with).
 """
 
 from __future__ import annotations
@@ -17,16 +23,19 @@ import time
 
 import numpy as np
 
-from macro.scene import build_simulation, packaged_scene_text, parse_scene
+from macro.scene import build_simulation, packaged_scene_text, parse_scene, with_changes
 
 FIELDS = ("x", "v", "state", "sig", "w_el", "F11", "P11", "c_el")
 
 
-def run(mode="solve", t_end=150e-6, every=0.1e-6):
+def run(mode="solve", t_end=150e-6, every=0.1e-6, elements=None):
     text = packaged_scene_text("paper")
     if mode != "solve":
         text = text.replace('heating = "all"', f'heating = "all"\nporosity_solver = "{mode}"')
-    sim, _ = build_simulation(parse_scene(text))
+    scene = parse_scene(text)
+    if elements is not None:
+        scene = with_changes(scene, elements=elements)
+    sim, _ = build_simulation(scene)
     k = [b.name for b in sim.bodies].index("specimen")
     node = int(sim.node_offset[k])  # first specimen node = the plunger-specimen interface
     sim.advance_to(1e-8)  # compile or load the cache outside the timing
@@ -44,12 +53,31 @@ def run(mode="solve", t_end=150e-6, every=0.1e-6):
     return out
 
 
+def table_error():
+    """Max |u_table - u_solve| vs the mesh-refinement differences of u(t) [m]."""
+    runs = {("solve", n): run("solve", elements=n) for n in (100, 200, 400)}
+    runs[("table", 200)] = run("table", elements=200)
+    u = {k: r["u"] for k, r in runs.items()}
+    for k, r in runs.items():
+        print(f"{k[0]:<5s} {k[1]:3d} elements: CPU {r['cpu']:.2f} s, {r['steps']} steps, "
+              f"u(150 us) = {r['u'][-1] * 1e3:.6f} mm")
+    print(f"max |u_table - u_solve| (200 el.) = "
+          f"{np.abs(u[('table', 200)] - u[('solve', 200)]).max():.3e} m")
+    print(f"max |u_100 - u_200| = {np.abs(u[('solve', 100)] - u[('solve', 200)]).max():.3e} m")
+    print(f"max |u_200 - u_400| = {np.abs(u[('solve', 200)] - u[('solve', 400)]).max():.3e} m")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("what", choices=("save", "check"))
-    ap.add_argument("path")
+    ap.add_argument("what", choices=("save", "check", "table-error"))
+    ap.add_argument("path", nargs="?")
     ap.add_argument("--mode", default="solve", choices=("solve", "table"))
     args = ap.parse_args()
+    if args.what == "table-error":
+        table_error()
+        return
+    if args.path is None:
+        ap.error("save/check need a path")
     res = run(args.mode)
     print(f"wall {res['wall']:.2f} s (CPU {res['cpu']:.2f} s, load {os.getloadavg()[0]:.1f}), "
           f"{res['steps']} steps, "
