@@ -53,7 +53,7 @@ from macro.crush import (
     crush_pressure,
 )
 from macro.crush_kinds import KIND_CH_SIMPLE
-from macro.eos.born_meyer import born_meyer_k0, check_born_meyer_params
+from macro.eos.born_meyer import born_meyer_k0, check_born_meyer_params, dugdale_macdonald_gamma
 from macro.eos.porous_hugoniot import (
     hugoniot_vs_limit,
     low_pressure_fix,
@@ -606,6 +606,14 @@ def porous_eos_params(rho_s0, alpha0, Q, q, kind, law_params, nu_s, K_s=None, fi
         raise ValueError(f"alpha0 = {alpha0} is out of range; allowed > 1")
     law = np.ascontiguousarray(law_params, dtype=np.float64)
     kind = int(kind)
+    gamma0 = dugdale_macdonald_gamma(1.0 / rho_s0, 1.0 / rho_s0, q)
+    if gamma0 * (alpha0 - 1.0) >= 2.0:
+        # Eq. 12's denominator 2 v_s - gamma (v0 - v_s) is <= 0 already at v_s = v_s0:
+        # the porous Hugoniot has no compressive branch (docs/model/verification.md).
+        raise ValueError(f"alpha0 = {alpha0:.6g} (TMD {1.0 / alpha0:.4g}) is out of range; "
+                         f"allowed alpha0 < 1 + 2/gamma0 = {1.0 + 2.0 / gamma0:.6g} "
+                         f"(TMD > {1.0 / (1.0 + 2.0 / gamma0):.4g}), where the porous "
+                         "Hugoniot (Eq. 12) has a compressive branch")
     a0_law = crush_alpha0(kind, law)
     if abs(a0_law - alpha0) > 1e-9 * alpha0:
         raise ValueError(f"alpha0 = {alpha0} is out of range; allowed the crush curve's "

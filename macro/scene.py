@@ -24,8 +24,10 @@ stiffness = 1e16          # N/m3
 
 Porous bodies also take ``rve`` ("ch" Carroll-Holt, "ch_full", "dense", or anything a
 caller-supplied resolver understands, e.g. a law file), ``beta_c``, ``heating``
-("off" | "plastic" | "shock" | "all"), ``porosity_solver`` ("solve": bracketed solve of
-Algorithm 1 per update, or "table": PCHIP tables of the loading branch) and
+("off" | "plastic" | "shock" | "all"), ``porosity_solver`` ("table", the default:
+PCHIP tables of the loading branch, 512 knots, 1.8e-11 m from the exact solve on the
+130 m/s interface history against 2.1e-6 m of mesh error, see
+docs/performance_impact.md; or "solve": a bracketed solve of Algorithm 1 per update) and
 ``fixed_end`` ("none" | "front" | "back").
 Any other key of a body must be a field of its material (e.g. ``sigma_0``, ``tmd``,
 ``E``): an override. Unknown keys are errors naming the key and the body.
@@ -164,7 +166,7 @@ def parse_scene(text: str) -> Scene:
             b.setdefault("heating", "off")
             if b["heating"] not in HEATING:
                 raise ValueError(f"{where}: heating = {b['heating']!r}; allowed {HEATING}")
-            b.setdefault("porosity_solver", "solve")
+            b.setdefault("porosity_solver", "table")
             if b["porosity_solver"] not in ("solve", "table"):
                 raise ValueError(f"{where}: porosity_solver = {b['porosity_solver']!r}; "
                                  "allowed 'solve', 'table'")

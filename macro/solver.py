@@ -53,6 +53,7 @@ STATUS_NONFINITE = 1
 STATUS_DT_UNSTABLE = 2
 STATUS_INVERTED = 3
 STATUS_DT_VANISHED = 4
+STATUS_INTERPENETRATION = 5
 
 
 @njit(cache=True)
@@ -170,6 +171,12 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
             fc = contact_K[k] * gap
             f[ia] -= fc
             f[ib] += fc
+            # a penalty overlap deeper than an adjacent element is no contact any more
+            la = l0[contact_ea[k]] * F11[contact_ea[k]]
+            lb = l0[contact_eb[k]] * F11[contact_eb[k]]
+            if gap > min(la, lb) and status[0] == STATUS_OK:
+                status[0] = STATUS_INTERPENETRATION
+                status[1] = k
         contact_f[k] = fc * area
         # Gershgorin bound on the contact nodes: omega^2 <= (2 cL / l0)^2 + 2 K / m
         for side in range(2):
@@ -428,11 +435,31 @@ class Simulation:
                 f"(stable step {self.out[2]:.6g} s); use a smaller dt or leave it unset")
         if code == STATUS_DT_VANISHED:
             raise FloatingPointError(f"time step vanished at t = {self.t:.6g} s")
+        if code == STATUS_INTERPENETRATION:
+            c = self.contacts[e]
+            raise FloatingPointError(
+                f"contact {c.a}/{c.b}: the penalty overlap exceeds an adjacent element's "
+                f"length at t = {self.t:.6g} s (step {self.steps}); stiffness = "
+                f"{c.stiffness:.3g} N/m3 is too soft for this impact: raise it")
         name, local = self._locate(e)
         what = "non-finite stress or wave speed" if code == STATUS_NONFINITE else \
             "inverted (or non-finite) element"
+        cause = self._porosity_cause(name, local)
         raise FloatingPointError(f"{what} in body '{name}', element {local}, at "
-                                 f"t = {self.t:.6g} s (step {self.steps})")
+                                 f"t = {self.t:.6g} s (step {self.steps}){cause}")
+
+    def _porosity_cause(self, name: str, local: int) -> str:
+        """'; cause: ...' from the porosity state of a specimen element, '' otherwise."""
+        from macro import porosity as _por
+        from macro.bodies import MAT_SPECIMEN
+
+        k = [b.name for b in self.bodies].index(name)
+        if self.bodies[k].kind != MAT_SPECIMEN:
+            return ""
+        code = self.state[self.elem_offset[k] + local, _por.ST_STATUS]
+        if code == _por.STATUS_OK:
+            return ""
+        return f"; cause: {_por.porosity_status_message(code)}"
 
     def advance_to(self, t_stop: float) -> int:
         """Advance to t_stop [s] in one kernel call; returns the number of steps taken."""

@@ -19,6 +19,7 @@ from macro.solver import (
     MAX_STRAIN_INCREMENT,
     STATUS_DT_UNSTABLE,
     STATUS_DT_VANISHED,
+    STATUS_INTERPENETRATION,
     STATUS_INVERTED,
     STATUS_NONFINITE,
     STATUS_OK,
@@ -101,6 +102,11 @@ def force_pass(dt, x, f, elem_node, elem_body, l0, body_kind, body_params, body_
         np.add.at(f, contact_a, -fc)
         np.add.at(f, contact_b, fc)
         contact_f[:] = fc * area
+        length = np.minimum(l0[contact_ea] * F11[contact_ea], l0[contact_eb] * F11[contact_eb])
+        deep = np.nonzero((gap > 0.0) & (gap > length))[0]
+        if deep.size and status[0] == STATUS_OK:
+            status[0] = STATUS_INTERPENETRATION
+            status[1] = int(deep[0])
         for nodes, els in ((contact_a, contact_ea), (contact_b, contact_eb)):
             Je = F11[els] * (1.0 - body_beta_c[elem_body[els]] * (F11[els] - 1.0))
             we = 2.0 * c_el[els] / Je / l0[els]

@@ -136,7 +136,9 @@ def test_numba_equals_reference_on_the_paper_scene_short_run():
     text = (scene_to_toml(parse_scene(packaged_scene_text("paper")))
             .replace("elements = 320", "elements = 40").replace("elements = 63", "elements = 8")
             .replace("elements = 200", "elements = 10").replace("velocity = 130.0",
-                                                                "velocity = 1000.0"))
+                                                                "velocity = 1000.0")
+            .replace('porosity_solver = "table"', 'porosity_solver = "solve"'))
+    assert 'porosity_solver = "solve"' in text  # the twin solves Algorithm 1 per update
     sims = [build_simulation(parse_scene(text), backend=b)[0] for b in ("numba", "reference")]
     for s in sims:
         s.advance_to(10e-6)
