@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from macro.scene import build_simulation, parse_scene
+from macro.scene import build_simulation, paper_scene_text, parse_scene
 
 T_END = 40e-6  # s: the plunger wave reaches the specimen at ~6 us, compaction follows
 OUTPUT = 0.5e-6  # s
@@ -45,54 +45,17 @@ BEYOND = [{"tmd": 0.40}, {"tmd": 1.0}, {"velocity": 3000.0}, {"elements": 1},
           {"stiffness": 1e9}, {"beta_c": 1.0}, {"sigma_0": 1e11}]
 """Cases outside the map: where (and how clearly) the model or the solver gives up."""
 
-SCENE = """
-[run]
-t_end = {t_end!r}
-output_interval = {output!r}
-
-[[body]]
-name = "projectile"
-length = 0.32
-elements = 320
-velocity = {velocity!r}
-material = "delrin_steel"
-
-[[body]]
-name = "plunger"
-length = 0.0315
-elements = 63
-material = "steel_304"
-
-[[body]]
-name = "specimen"
-length = 0.02
-elements = {elements}
-material = "nial_30_70"
-rve = "{rve}"
-heating = "all"
-beta_c = {beta_c!r}
-sigma_0 = {sigma_0!r}
-tmd = {tmd!r}
-fixed_end = "back"
-"""
-CONTACTS = """
-[[contact]]
-between = ["projectile", "plunger"]
-stiffness = {stiffness!r}
-
-[[contact]]
-between = ["plunger", "specimen"]
-stiffness = {stiffness!r}
-"""
 
 
 def scene_text(case: dict, t_end=T_END, output=OUTPUT) -> str:
-    """TOML of the baseline scene with ``case`` applied (stiffness None: the defaults)."""
+    """TOML of the baseline scene (the paper scene, no recorded fields) with ``case``
+    applied (stiffness None: the paper's contacts, K1 = 1e16, K2 = 1e14 N/m3)."""
     c = dict(BASELINE, **case)
-    text = SCENE.format(t_end=t_end, output=output, **c)
-    if c["stiffness"] is not None:
-        text += CONTACTS.format(stiffness=float(c["stiffness"]))
-    return text
+    return paper_scene_text(
+        velocity=c["velocity"], elements=c["elements"], t_end=t_end, output_interval=output,
+        stiffness=c["stiffness"],
+        specimen={"rve": c["rve"], "beta_c": c["beta_c"], "sigma_0": c["sigma_0"],
+                  "tmd": c["tmd"], "record": None})
 
 
 def run_case(case: dict, t_end=T_END, output=OUTPUT) -> dict:

@@ -314,3 +314,67 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
     sim = Simulation(built, contacts, area=scene.run["area"], dt_safety=scene.run["dt_safety"],
                      dt=scene.run.get("dt"), backend=backend)
     return sim, laws
+
+
+def paper_scene_text(velocity: float | None = None, elements: dict | int | None = None,
+                     t_end: float | None = None, output_interval: float | None = None,
+                     stiffness: float | None = None, run: dict | None = None,
+                     **bodies: dict) -> str:
+    """Canonical TOML of the packaged paper scene (``macro/scenes/paper.toml``) with changes.
+
+    velocity        : impact velocity [m/s] of the first body (the projectile);
+    elements        : {body name: n} per body, or one int for every porous body;
+    t_end, output_interval : [s];
+    stiffness       : penalty stiffness [N/m3] of every contact;
+    run             : other ``[run]`` keys, e.g. ``{"dt": 1e-9}`` (value None: the default);
+    ``**bodies``    : per body name a dict of its keys to set (scene keys such as
+                      ``length``, ``rve``, ``record``, or material fields such as
+                      ``sigma_0``, ``tmd``); a value None removes the key (the default).
+
+    The result is not validated here (so that a test can build a bad scene): parse it
+    with :func:`parse_scene`, which names the key and the body of a bad value.
+    """
+    scene = parse_scene(packaged_scene_text("paper"))
+    names = [b["name"] for b in scene.bodies]
+    for name in bodies:
+        if name not in names:
+            raise ValueError(f"body {name!r} not in the paper scene; bodies are {names}")
+    if isinstance(elements, dict):
+        for name in elements:
+            if name not in names:
+                raise ValueError(f"elements: body {name!r} not in the paper scene; "
+                                 f"bodies are {names}")
+    new_run = dict(scene.run)
+    for k, v in dict(run or {}, **{k: v for k, v in (("t_end", t_end),
+                                                     ("output_interval", output_interval))
+                                   if v is not None}).items():
+        if k not in RUN_KEYS:
+            raise ValueError(f"[run]: unknown key {k!r}; allowed {sorted(RUN_KEYS)}")
+        if v is None:
+            new_run.pop(k, None)
+        else:
+            new_run[k] = v
+    new_bodies = []
+    for j, b in enumerate(scene.bodies):
+        b = dict(b, overrides=dict(b["overrides"]))
+        if j == 0 and velocity is not None:
+            b["velocity"] = float(velocity)
+        if isinstance(elements, dict):
+            b["elements"] = int(elements.get(b["name"], b["elements"]))
+        elif elements is not None and isinstance(b["material_obj"], PorousMaterial):
+            b["elements"] = int(elements)
+        for k, v in bodies.get(b["name"], {}).items():
+            target = b if k in BODY_KEYS else b["overrides"]
+            if k == "name":
+                raise ValueError(f"body {b['name']!r}: the name of a paper body is fixed")
+            if v is None:
+                target.pop(k, None)
+                if k == "record":
+                    b["record"] = ()
+            else:
+                target[k] = v
+        new_bodies.append(b)
+    contacts = tuple(dict(c, stiffness=float(stiffness)) if stiffness is not None else c
+                     for c in scene.contacts)
+    tmp = Scene(text="", run=new_run, bodies=tuple(new_bodies), contacts=contacts)
+    return scene_to_toml(tmp)

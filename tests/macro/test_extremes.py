@@ -15,7 +15,7 @@ import pytest
 from macro import porosity as por
 from macro.bodies import elastic_body
 from macro.materials import get_material
-from macro.scene import build_simulation, parse_scene
+from macro.scene import build_simulation, paper_scene_text, parse_scene
 from macro.solver import Contact, Simulation
 from macro.specimen import specimen_body
 
@@ -25,53 +25,16 @@ OUT = 1e-6  # s
 BASE = {"velocity": 130.0, "tmd": 0.70, "sigma_0": 90e6, "beta_c": 0.0, "stiffness": None,
         "elements": 20, "rve": "ch", "heating": "all"}
 
-SCENE = """
-[run]
-t_end = {t_end!r}
-output_interval = {out!r}
-
-[[body]]
-name = "projectile"
-length = 0.32
-elements = 32
-velocity = {velocity!r}
-material = "delrin_steel"
-
-[[body]]
-name = "plunger"
-length = 0.0315
-elements = 8
-material = "steel_304"
-
-[[body]]
-name = "specimen"
-length = 0.02
-elements = {elements}
-material = "nial_30_70"
-rve = "{rve}"
-heating = "{heating}"
-beta_c = {beta_c!r}
-sigma_0 = {sigma_0!r}
-tmd = {tmd!r}
-fixed_end = "back"
-"""
-CONTACTS = """
-[[contact]]
-between = ["projectile", "plunger"]
-stiffness = {stiffness!r}
-
-[[contact]]
-between = ["plunger", "specimen"]
-stiffness = {stiffness!r}
-"""
 
 
 def scene_text(t_end=T_END, **case):
+    """The paper scene at 1/10 of its projectile and plunger meshes, no recorded fields."""
     c = dict(BASE, **case)
-    text = SCENE.format(t_end=t_end, out=OUT, **c)
-    if c["stiffness"] is not None:
-        text += CONTACTS.format(stiffness=c["stiffness"])
-    return text
+    return paper_scene_text(
+        velocity=c["velocity"], t_end=t_end, output_interval=OUT, stiffness=c["stiffness"],
+        elements={"projectile": 32, "plunger": 8, "specimen": c["elements"]},
+        specimen={"rve": c["rve"], "heating": c["heating"], "beta_c": c["beta_c"],
+                  "sigma_0": c["sigma_0"], "tmd": c["tmd"], "record": None})
 
 
 def run(t_end=T_END, **case):

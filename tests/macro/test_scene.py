@@ -9,6 +9,7 @@ from macro.scene import (
     K2_DEFAULT,
     build_simulation,
     packaged_scene_text,
+    paper_scene_text,
     parse_scene,
     scene_to_toml,
     with_changes,
@@ -122,3 +123,39 @@ def test_packaged_scenes_and_their_example_copies(name, velocity, beta_c):
     sc = parse_scene(text)
     assert sc.bodies[0]["velocity"] == velocity
     assert sc.body("specimen")["beta_c"] == beta_c
+
+
+def test_paper_scene_text_without_changes_is_the_packaged_scene():
+    a = parse_scene(paper_scene_text())
+    b = parse_scene(packaged_scene_text("paper"))
+    assert (a.run, a.bodies, a.contacts) == (b.run, b.bodies, b.contacts)
+
+
+def test_paper_scene_text_changes_and_defaults():
+    sc = parse_scene(paper_scene_text(
+        velocity=52.0, elements={"plunger": 8, "specimen": 12}, t_end=15e-6,
+        output_interval=1e-6, stiffness=3e15, run={"dt_safety": 0.5},
+        projectile={"length": 0.02}, specimen={"heating": None, "sigma_0": None,
+                                               "tmd": 0.6, "record": ["porosity"]}))
+    assert sc.run["t_end"] == 15e-6 and sc.run["output_interval"] == 1e-6
+    assert sc.run["dt_safety"] == 0.5
+    p, pl, sp = sc.bodies
+    assert p["velocity"] == 52.0 and p["length"] == 0.02 and p["elements"] == 320
+    assert pl["elements"] == 8 and sp["elements"] == 12
+    assert sp["heating"] == "off" and sp["record"] == ("porosity",)  # None: the default
+    assert sp["overrides"] == {"tmd": 0.6} and sp["material_obj"].tmd == 0.6
+    assert [c["stiffness"] for c in sc.contacts] == [3e15, 3e15]
+    # an int for elements meshes only the porous body
+    sc = parse_scene(paper_scene_text(elements=20))
+    assert [b["elements"] for b in sc.bodies] == [320, 63, 20]
+
+
+def test_paper_scene_text_refuses_unknown_bodies_and_keys():
+    with pytest.raises(ValueError, match="body 'anvil' not in the paper scene"):
+        paper_scene_text(anvil={"length": 0.01})
+    with pytest.raises(ValueError, match="elements: body 'anvil'"):
+        paper_scene_text(elements={"anvil": 3})
+    with pytest.raises(ValueError, match="unknown key 'tend'"):
+        paper_scene_text(run={"tend": 1e-6})
+    with pytest.raises(ValueError, match="body 'plunger': unknown key 'colour'"):
+        parse_scene(paper_scene_text(plunger={"colour": 3}))
