@@ -9,34 +9,12 @@ from coupling.cli import main
 from coupling.commands.compare import named_laws, split_laws
 from coupling.laws import CarrollHolt
 from macro.materials import get_material
+from macro.scene import paper_scene_text
 
-SCENE = """
-[run]
-t_end = 15e-6
-output_interval = 1e-6
-
-[[body]]
-name = "projectile"
-length = 0.32
-elements = 32
-velocity = 130.0
-material = "delrin_steel"
-
-[[body]]
-name = "plunger"
-length = 0.0315
-elements = 8
-material = "steel_304"
-
-[[body]]
-name = "specimen"
-length = 0.02
-elements = 12
-material = "nial_30_70"
-sigma_0 = 90e6
-fixed_end = "back"
-record = ["pressure", "alpha", "porosity"]
-"""
+SCENE = paper_scene_text(
+    t_end=15e-6, output_interval=1e-6,
+    elements={"projectile": 32, "plunger": 8, "specimen": 12},
+    specimen={"heating": None, "record": ["pressure", "alpha", "porosity"]})
 
 
 def test_split_and_name_laws():

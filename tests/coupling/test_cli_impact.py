@@ -4,33 +4,14 @@ import numpy as np
 
 from coupling.cli import main
 from macro.results import read_results
+from macro.scene import paper_scene_text
 
-SCENE = """
-[run]
-t_end = 3e-6
-output_interval = 0.5e-6
-
-[[body]]
-name = "projectile"
-length = 0.02
-elements = 20
-velocity = 100.0
-material = "delrin_steel"
-
-[[body]]
-name = "plunger"
-length = 0.01
-elements = 10
-material = "steel_304"
-
-[[body]]
-name = "specimen"
-length = 0.005
-elements = 10
-material = "nial_30_70"
-fixed_end = "back"
-record = ["porosity", "pressure"]
-"""
+SCENE = paper_scene_text(
+    velocity=100.0, t_end=3e-6, output_interval=0.5e-6,
+    elements={"projectile": 20, "plunger": 10, "specimen": 10},
+    projectile={"length": 0.02}, plunger={"length": 0.01},
+    specimen={"length": 0.005, "heating": None, "sigma_0": None,
+              "record": ["porosity", "pressure"]})
 
 
 def test_impact_writes_complete_results_summary_and_plots(tmp_path, capsys):
@@ -62,7 +43,7 @@ def test_impact_bad_scene_exits_2_with_one_line(tmp_path, capsys):
 
 def test_impact_refuses_a_time_step_above_the_stable_one(tmp_path, capsys):
     scene = tmp_path / "dt.toml"
-    scene.write_text(SCENE.replace("output_interval = 0.5e-6", "output_interval = 0.5e-6\ndt = 1e-6"))
+    scene.write_text(SCENE.replace("[run]\n", "[run]\ndt = 1e-6\n"))
     rc = main(["impact", str(scene), "--out", str(tmp_path / "x.h5")])
     assert rc == 2 and "stable time step" in capsys.readouterr().err
 

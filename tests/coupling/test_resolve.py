@@ -18,37 +18,16 @@ from coupling.resolve import (
     resolve_law,
 )
 from macro.materials import get_material
+from macro.scene import paper_scene_text
 
 MAT = get_material("nial_30_70")
 
-SMALL = """
-[run]
-t_end = 4e-6
-output_interval = 0.5e-6
-
-[[body]]
-name = "projectile"
-length = 0.02
-elements = 20
-velocity = 130.0
-material = "delrin_steel"
-
-[[body]]
-name = "plunger"
-length = 0.01
-elements = 10
-material = "steel_304"
-
-[[body]]
-name = "specimen"
-length = 0.005
-elements = 10
-material = "nial_30_70"
-rve = "RVE"
-fixed_end = "back"
-heating = "all"
-record = ["porosity", "pressure", "alpha", "temperature_rise"]
-"""
+SMALL = paper_scene_text(
+    t_end=4e-6, output_interval=0.5e-6,
+    elements={"projectile": 20, "plunger": 10, "specimen": 10},
+    projectile={"length": 0.02}, plunger={"length": 0.01},
+    specimen={"length": 0.005, "rve": "RVE", "sigma_0": None,
+              "record": ["porosity", "pressure", "alpha", "temperature_rise"]})
 
 
 @pytest.fixture(scope="module")

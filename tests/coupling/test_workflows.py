@@ -17,39 +17,22 @@ from coupling.workflows import (
 )
 from macro.materials import get_material
 from macro.results import read_results
+from macro.scene import paper_scene_text
 
 MAT = get_material("nial_30_70")
 
-# coarse copy of the paper's scene (same bodies, materials, contacts; 10x fewer elements,
-# 12 us: the wave crosses the specimen and the plunger pushes it)
-COARSE = """
-[run]
-t_end = 12e-6
-output_interval = 1e-6
 
-[[body]]
-name = "projectile"
-length = 0.32
-elements = 32
-velocity = 130.0
-material = "delrin_steel"
 
-[[body]]
-name = "plunger"
-length = 0.0315
-elements = 8
-material = "steel_304"
+def coarse(t_end=12e-6):
+    """Coarse copy of the paper's scene (same bodies, materials, contacts; 10x fewer
+    elements, 12 us: the wave crosses the specimen and the plunger pushes it)."""
+    return paper_scene_text(
+        t_end=t_end, output_interval=1e-6,
+        elements={"projectile": 32, "plunger": 8, "specimen": 16},
+        specimen={"record": ["pressure", "alpha", "porosity", "temperature_rise"]})
 
-[[body]]
-name = "specimen"
-length = 0.02
-elements = 16
-material = "nial_30_70"
-heating = "all"
-sigma_0 = 90e6
-fixed_end = "back"
-record = ["pressure", "alpha", "porosity", "temperature_rise"]
-"""
+
+COARSE = coarse()
 
 
 @pytest.fixture(scope="module")
@@ -196,7 +179,7 @@ def test_bcc_law_from_dem_and_from_lammps_agree_in_impact(tmp_path):
     if not lammps_available():
         pytest.skip("lammps not importable")
     values = {"dem": {"backend": "numba"}, "lammps": {"backend": "lammps"}}
-    tab = compare(values, (130.0,), tmp_path, base_text=COARSE.replace("12e-6", "40e-6"))
+    tab = compare(values, (130.0,), tmp_path, base_text=coarse(t_end=40e-6))
     d_dem = tab.row("dem", 130)["max_plunger_displacement_m"]
     d_lmp = tab.row("lammps", 130)["max_plunger_displacement_m"]
     assert d_lmp == pytest.approx(d_dem, rel=5e-3)
