@@ -147,10 +147,14 @@ class _LawBase:
 
     def lammps_energy_expression(self, R_i: float | None = None, R_j: float | None = None,
                                  mat_i: int = 0, mat_j: int = 0) -> str:
-        """Lepton *energy* expression in r [J] for ``pair_style lepton`` (fixed radii).
+        """Lepton *energy* expression U(r) [J] for ``pair_style lepton`` (fixed radii).
 
-        With F = B (1 - r/d)^p for r < d = R_i + R_j, E = B d/(p+1) (1 - r/d)^(p+1), so
-        that F = -dE/dr.  ``step(d-r)`` switches it off beyond contact.  Without radii
+        Every law is F = A_ij g(delta, R*) with delta = R_i + R_j - r and
+        R* = R_i R_j / (R_i + R_j); the energy is U = A_ij G(delta) with G' = g, so that
+        F = -dU/dr (LAMMPS takes the force by Lepton's symbolic derivative).  The overlap
+        enters as ``max(0, d - r)``, d = R_i + R_j, not as ``(d - r)^q * step(d - r)``:
+        beyond contact but inside the cutoff (polydisperse pairs) a negative base to a
+        fractional power is NaN in Lepton, and NaN * 0 is NaN.  Without radii
         (``R_i = R_j = None``) the expression uses ``radi``/``radj`` of
         ``pair_style lepton/sphere`` instead.
         """
@@ -160,6 +164,15 @@ class _LawBase:
     def lammps_sphere_expression(self, mat_i: int = 0, mat_j: int = 0) -> str:
         """Energy expression with ``radi``/``radj`` for ``pair_style lepton/sphere``."""
         return self.lammps_energy_expression(None, None, mat_i, mat_j)
+
+
+_LEPTON_OVERLAP = "max(0,radi+radj-r)"
+"""Overlap delta [m] in Lepton for ``pair_style lepton/sphere``; 0 beyond contact."""
+
+
+def _lepton_overlap(R_i: float, R_j: float) -> str:
+    """Overlap delta [m] in Lepton for fixed radii [m]; 0 beyond contact."""
+    return f"max(0,{R_i + R_j!r}-r)"
 
 
 def _matrix_params(exponent: float, A: np.ndarray) -> np.ndarray:
@@ -235,16 +248,14 @@ class SimilarityLaw(_LawBase):
         return p * Ds * (d / Ds) ** (p - 1.0)
 
     def _lepton(self, A, R_i, R_j):
+        # U = A D*^3 (delta/D*)^(p+1) / (p+1) = A D*^(2-p) delta^(p+1) / (p+1)
         p = self.exponent
         if R_i is None:
-            d, Ds = "(radi+radj)", "(2*radi*radj/(radi+radj))"
-            # B = A D*^(2-p) d^p
-            return (f"{A!r}*{Ds}^{2.0 - p!r}*{d}^{p!r}*{d}/{p + 1.0!r}"
-                    f"*(1-r/{d})^{p + 1.0!r}*step({d}-r)")
+            Ds = "(2*radi*radj/(radi+radj))"
+            return f"{A!r}*{Ds}^3*({_LEPTON_OVERLAP}/{Ds})^{p + 1.0!r}/{p + 1.0!r}"
         Ds = 2.0 * R_i * R_j / (R_i + R_j)
-        d = R_i + R_j
-        B = A * Ds ** (2.0 - p) * d**p
-        return f"{B * d / (p + 1.0)!r}*(1-r/{d!r})^{p + 1.0!r}*step({d!r}-r)"
+        C = A * Ds ** (2.0 - p) / (p + 1.0)
+        return f"{C!r}*{_lepton_overlap(R_i, R_j)}^{p + 1.0!r}"
 
 
 @dataclass(frozen=True)
@@ -299,12 +310,11 @@ class HertzLaw(_LawBase):
         return 1.5 * np.sqrt(Rs) * np.sqrt(d)
 
     def _lepton(self, A, R_i, R_j):
+        # U = (2/5) A sqrt(R*) delta^(5/2)
         if R_i is None:
-            d, Rs = "(radi+radj)", "(radi*radj/(radi+radj))"
-            return f"{A!r}*0.4*sqrt({Rs})*({d}-r)^2.5*step({d}-r)"
+            return f"{0.4 * A!r}*sqrt(radi*radj/(radi+radj))*{_LEPTON_OVERLAP}^2.5"
         Rs = R_i * R_j / (R_i + R_j)
-        d = R_i + R_j
-        return f"{A * 0.4 * math.sqrt(Rs)!r}*({d!r}-r)^2.5*step({d!r}-r)"
+        return f"{0.4 * A * math.sqrt(Rs)!r}*{_lepton_overlap(R_i, R_j)}^2.5"
 
 
 @dataclass(frozen=True)
@@ -345,10 +355,9 @@ class LinearLaw(_LawBase):
         return np.where(d > 0.0, 1.0, 0.0) * np.ones_like(Rs)
 
     def _lepton(self, A, R_i, R_j):
-        if R_i is None:
-            return f"{A!r}*0.5*((radi+radj)-r)^2*step((radi+radj)-r)"
-        d = R_i + R_j
-        return f"{0.5 * A!r}*({d!r}-r)^2*step({d!r}-r)"
+        # U = A delta^2 / 2
+        overlap = _LEPTON_OVERLAP if R_i is None else _lepton_overlap(R_i, R_j)
+        return f"{0.5 * A!r}*{overlap}^2"
 
 
 def law_from_name(name: str, kappa: float = 530e6, m: float = 3.0, E: float = 200e9,

@@ -118,7 +118,9 @@ def lammps_version() -> str:
 
 # ---------------------------------------------------------------------- contact laws
 def lepton_energy_expression(law, mat_i: int = 0, mat_j: int = 0) -> str:
-    """Pair energy U(r, radi, radj) [J] for ``pair_style lepton/sphere``.
+    """Pair energy U(r, radi, radj) [J] for ``pair_style lepton/sphere``: the contact
+    law's own :meth:`~micro.contact.SimilarityLaw.lammps_sphere_expression` (one
+    implementation, in :mod:`micro.contact`).
 
     All laws of :mod:`micro.contact` are F = A_ij g(delta, R*) with delta = radi + radj - r
     and R* = radi radj / (radi + radj); the energy is U = A_ij G(delta) with G' = g:
@@ -133,21 +135,7 @@ def lepton_energy_expression(law, mat_i: int = 0, mat_j: int = 0) -> str:
     power is NaN in Lepton, and NaN * 0 is NaN. LAMMPS takes F = -dU/dr by Lepton's
     symbolic derivative, so the force is exactly A_ij g.
     """
-    from micro.contact import KIND_HERTZ, KIND_LINEAR, KIND_SIMILARITY
-
-    n = int(law.params[1])
-    A = float(law.params[2 + mat_i * n + mat_j])
-    delta = "max(0,radi+radj-r)"
-    Rs = "(radi*radj/(radi+radj))"
-    if law.kind == KIND_SIMILARITY:
-        p = 1.0 + 0.5 / float(law.params[0])
-        Ds = f"(2*{Rs})"
-        return f"{A!r}*{Ds}^3*({delta}/{Ds})^{p + 1.0!r}/{p + 1.0!r}"
-    if law.kind == KIND_HERTZ:
-        return f"{0.4 * A!r}*sqrt({Rs})*{delta}^2.5"
-    if law.kind == KIND_LINEAR:
-        return f"{0.5 * A!r}*{delta}^2"
-    raise ValueError(f"law kind = {law.kind} is out of range; allowed similarity, Hertz, linear")
+    return law.lammps_sphere_expression(mat_i, mat_j)
 
 
 # ---------------------------------------------------------------------- geometry helpers
@@ -223,7 +211,7 @@ def _pair_commands(law, packing, pair: str) -> list[str]:
         if np.all(radii == radii[0]):
             # equal spheres: plain ``pair_style lepton`` with the radii as numbers (a
             # smaller expression tree, evaluated faster than lepton/sphere's)
-            R = repr(float(radii[0]))
+            R = float(radii[0])
             style = "lepton"
         else:
             R = None
@@ -231,9 +219,8 @@ def _pair_commands(law, packing, pair: str) -> list[str]:
         cmds = [f"pair_style {style} {cutoff!r}"]
         for i in range(n_types):
             for j in range(i, n_types):
-                expr = lepton_energy_expression(law, i, j)
-                if R is not None:
-                    expr = expr.replace("radi", R).replace("radj", R)
+                expr = (lepton_energy_expression(law, i, j) if R is None
+                        else law.lammps_energy_expression(R, R, i, j))
                 cmds.append(f'pair_coeff {i + 1} {j + 1} "{expr}"')
         return cmds
     if law.kind != KIND_HERTZ:

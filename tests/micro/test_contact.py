@@ -131,7 +131,7 @@ def test_invalid_other_inputs_raise():
 def _lepton_eval(expr, r, radi=None, radj=None):
     py = expr.replace("^", "**")
     env = {"r": r, "radi": radi, "radj": radj, "step": lambda x: 1.0 if x > 0 else 0.0,
-           "sqrt": math.sqrt}
+           "sqrt": math.sqrt, "max": max}
     return eval(py, {"__builtins__": {}}, env)  # noqa: S307 - test of our own expression
 
 
@@ -149,3 +149,14 @@ def test_lammps_energy_expressions(law):
         F = -(_lepton_eval(e_fixed, r + h) - _lepton_eval(e_fixed, r - h)) / (2 * h)
         assert F == pytest.approx(law.force(delta, Ri, Rj), rel=1e-6)
     assert _lepton_eval(e_fixed, Ri + Rj + 1e-9) == 0.0
+
+
+@pytest.mark.parametrize("law", LAWS, ids=lambda x: repr(x))
+def test_lammps_energy_expressions_are_real_zero_beyond_contact(law):
+    """Beyond contact but inside a cutoff the energy is a real 0, not a negative base to a
+    fractional power (NaN in Lepton, a complex number in Python) times step() = 0."""
+    Ri, Rj = R, 0.6 * R
+    for r in (1.001 * (Ri + Rj), 2.0 * (Ri + Rj)):
+        for e in (_lepton_eval(law.lammps_energy_expression(Ri, Rj), r),
+                  _lepton_eval(law.lammps_sphere_expression(), r, Ri, Rj)):
+            assert isinstance(e, float) and e == 0.0
