@@ -453,6 +453,28 @@ def case_row(case: SweepCase) -> dict:
     return row
 
 
+def csv_text(rows, keys) -> str:
+    """CSV of ``rows`` (dicts) in the columns ``keys``: floats by repr (every bit kept),
+    None as an empty cell."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(keys)
+    for r in rows:
+        w.writerow(["" if r.get(k) is None else (repr(r[k]) if isinstance(r[k], float)
+                                                 else r[k]) for k in keys])
+    return buf.getvalue()
+
+
+def write_table(table, folder, stem) -> tuple[Path, Path]:
+    """``<folder>/<stem>.md`` and ``.csv`` of a table with ``to_markdown``/``to_csv``."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    md, cs = folder / f"{stem}.md", folder / f"{stem}.csv"
+    md.write_text(table.to_markdown())
+    cs.write_text(table.to_csv())
+    return md, cs
+
+
 def _fmt(v, fac=None):
     if v is None:
         return "-"
@@ -475,13 +497,7 @@ class SweepTable:
     def to_csv(self) -> str:
         keys = (["case", "hash", *self.param_keys] + [k for k, _, _ in OUTCOME_COLUMNS]
                 + ["status", "error", "result"])
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(keys)
-        for r in self.rows:
-            w.writerow(["" if r.get(k) is None else (repr(r[k]) if isinstance(r[k], float)
-                                                     else r[k]) for k in keys])
-        return buf.getvalue()
+        return csv_text(self.rows, keys)
 
     def to_markdown(self) -> str:
         heads = ["case", *self.param_keys] + [h for _, h, _ in OUTCOME_COLUMNS] + ["status"]
@@ -497,12 +513,7 @@ class SweepTable:
 
     def write(self, folder, stem="summary") -> tuple[Path, Path]:
         """``<folder>/<stem>.md`` and ``.csv``."""
-        folder = Path(folder)
-        folder.mkdir(parents=True, exist_ok=True)
-        md, cs = folder / f"{stem}.md", folder / f"{stem}.csv"
-        md.write_text(self.to_markdown())
-        cs.write_text(self.to_csv())
-        return md, cs
+        return write_table(self, folder, stem)
 
 
 def summarize(cases) -> SweepTable:

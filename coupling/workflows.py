@@ -13,8 +13,6 @@ so a cached run keeps the wall time of the run that made it.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 import os
@@ -24,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from coupling.sweep import OUTCOME_COLUMNS, csv_text, write_table
 
 PAPER_VELOCITIES = (52.0, 101.0, 112.0, 130.0, 139.0)
 """Impact velocities of the paper's gas-gun tests [m/s] (Section 4)."""
@@ -224,17 +224,14 @@ def run_scenes(scenes, out_dir, executor=None, workers=1, cache_dir=None, progre
 # ------------------------------------------------------------------ comparison
 
 
+_OUTCOMES = {c[0]: c for c in OUTCOME_COLUMNS}
 TABLE_COLUMNS = (
     ("law", "law", None),
     ("velocity_m_s", "v [m/s]", 1.0),
     ("beta_c", "beta_c", 1.0),
-    ("max_plunger_displacement_m", "max plunger disp. [mm]", 1e3),
-    ("final_compression", "final compression [-]", 1.0),
-    ("final_porosity", "final mean porosity [-]", 1.0),
-    ("t_full_compaction_s", "full compaction at [us]", 1e6),
-    ("peak_pressure_Pa", "peak pressure [MPa]", 1e-6),
-    ("mean_temperature_rise_K", "mean dT [K]", 1.0),
-    ("wall_s", "wall [s]", 1.0),
+    *(_OUTCOMES[k] for k in ("max_plunger_displacement_m", "final_compression",
+                             "final_porosity", "t_full_compaction_s", "peak_pressure_Pa",
+                             "mean_temperature_rise_K", "wall_s")),
 )
 """(key, Markdown header with unit, factor from SI to the displayed unit)."""
 
@@ -274,23 +271,11 @@ class ComparisonTable:
         return "\n".join(lines) + "\n"
 
     def to_csv(self) -> str:
-        keys = [k for k, _, _ in TABLE_COLUMNS] + ["result"]
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(keys)
-        for r in self.rows:
-            w.writerow(["" if r.get(k) is None else (repr(r[k]) if isinstance(r[k], float)
-                                                     else r[k]) for k in keys])
-        return buf.getvalue()
+        return csv_text(self.rows, [k for k, _, _ in TABLE_COLUMNS] + ["result"])
 
     def write(self, folder=None, stem="comparison") -> tuple[Path, Path]:
         """``<folder>/<stem>.md`` and ``.csv`` (folder default: out_dir)."""
-        folder = Path(folder if folder is not None else self.out_dir)
-        folder.mkdir(parents=True, exist_ok=True)
-        md, cs = folder / f"{stem}.md", folder / f"{stem}.csv"
-        md.write_text(self.to_markdown())
-        cs.write_text(self.to_csv())
-        return md, cs
+        return write_table(self, folder if folder is not None else self.out_dir, stem)
 
 
 def law_scene_value(value, laws_dir, cache_dir=None) -> str:
