@@ -280,11 +280,13 @@ def outcome_rows(cfg, paths: dict) -> list:
     return rows
 
 
-def _jsonable(obj):
+def jsonable(obj):
+    """``obj`` for json.dumps: dict keys as strings, tuples as lists, NumPy scalars as
+    Python numbers, non-finite floats as None (JSON has no NaN)."""
     if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
+        return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
-        return [_jsonable(v) for v in obj]
+        return [jsonable(v) for v in obj]
     if isinstance(obj, np.floating | float):
         x = float(obj)
         return x if math.isfinite(x) else None
@@ -357,7 +359,7 @@ def run(args) -> int:
                "rel_diff": abs(d_lmp / d_dem - 1.0)}
     law["impact_dem_vs_lammps"] = lam
     timings["total_before_report"] = time.perf_counter() - wall0
-    numbers = _jsonable({"config": {"mode": cfg.name, "velocities": cfg.velocities,
+    numbers = jsonable({"config": {"mode": cfg.name, "velocities": cfg.velocities,
                                     "sigma0s_Pa": cfg.sigma0s, "betas": cfg.betas,
                                     "elements": cfg.elements or (320, 63, 200),
                                     "workers": args.workers, "runs": len(plan),

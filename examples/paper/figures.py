@@ -62,6 +62,7 @@ def make_figures(out, quick=False, workers=1, cache=None, progress=True, t_end=N
     """Run (or reuse) all scenes, write the figures, numbers.json and figures.md into
     ``out``; return the numbers (dict by figure) with ``wall_s`` timings."""
     from coupling import plots
+    from coupling.commands.paper import jsonable
     from coupling.progress import progress as bar
     from coupling.runs import run_many
     from macro.results import read_results
@@ -122,19 +123,9 @@ def make_figures(out, quick=False, workers=1, cache=None, progress=True, t_end=N
                       "quick": quick, "workers": workers}
     nums["failed_runs"] = [list(k) for k in failed]
     nums["figure_errors"] = errors
-    (out / "numbers.json").write_text(json.dumps(_jsonable(nums), indent=1))
+    (out / "numbers.json").write_text(json.dumps(jsonable(nums), indent=1))
     (out / "figures.md").write_text(report(nums, quick))
     return nums
-
-
-def _jsonable(x):
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def report(n: dict, quick: bool) -> str:
