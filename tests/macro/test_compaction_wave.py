@@ -220,6 +220,18 @@ def plateau(Xc, frame, x_lo, x_hi):
     return tuple(float(np.median(a[sel])) for a in frame[1:])
 
 
+def assert_compacted_plateau(Xc, frame, U, t_end, w):
+    """Behind a front at x = LENGTH - U t_end: the plateau of the wave solution ``w``
+    (stress, J = 1 - eps_f, alpha_f) at rest with the 300 m/s piston."""
+    x_front = LENGTH - U * t_end
+    S_f, J_f, a_f, v_f = plateau(Xc, frame, x_front + 0.25 * (LENGTH - x_front),
+                                 LENGTH - 0.1 * (LENGTH - x_front))
+    assert S_f == pytest.approx(w.S_f, rel=0.02)
+    assert J_f == pytest.approx(1.0 - w.eps_f, rel=0.01)
+    assert a_f == pytest.approx(w.alpha_f, rel=0.01)
+    assert abs(v_f) < 0.01 * 300.0  # at rest with the piston
+
+
 @pytest.fixture(scope="module")
 def nial():
     return get_material("nial_30_70")
@@ -262,13 +274,7 @@ def test_single_compaction_shock_without_strength(nial):
     assert 0.1 * w.S_f < fix.p_star and U > 1.1 * fix.us_star
     U_foot = front_speed(Xc, frames, 0.1 * w.S_f, 0.25 * t_end, t_end)
     assert U_foot == pytest.approx(U, rel=0.02)
-    x_front = LENGTH - U * t_end
-    S_f, J_f, a_f, v_f = plateau(Xc, frames[-1], x_front + 0.25 * (LENGTH - x_front),
-                                 LENGTH - 0.1 * (LENGTH - x_front))
-    assert S_f == pytest.approx(w.S_f, rel=0.02)
-    assert J_f == pytest.approx(1.0 - w.eps_f, rel=0.01)
-    assert a_f == pytest.approx(w.alpha_f, rel=0.01)
-    assert abs(v_f) < 0.01 * 300.0  # at rest with the piston
+    assert_compacted_plateau(Xc, frames[-1], U, t_end, w)
 
 
 def test_heavy_elastic_piston_through_the_penalty_contact_gives_the_same_shock(nial):
@@ -365,13 +371,7 @@ def test_elastic_precursor_then_compaction_shock(nial):
     assert 300.0 - np.median(v[sel]) == pytest.approx(S_hel / (m.rho0 * c_e), rel=0.04)
     U_meas = front_speed(Xc, frames, 0.5 * (S_a + S_b), 0.3 * t_end, t_end)
     assert U_meas == pytest.approx(U, rel=0.02)
-    x_front = LENGTH - U * t_end
-    S_f, J_f, a_f, v_f = plateau(Xc, frames[-1], x_front + 0.25 * (LENGTH - x_front),
-                                 LENGTH - 0.1 * (LENGTH - x_front))
-    assert S_f == pytest.approx(w.S_f, rel=0.02)
-    assert J_f == pytest.approx(1.0 - w.eps_f, rel=0.01)
-    assert a_f == pytest.approx(w.alpha_f, rel=0.01)
-    assert abs(v_f) < 0.01 * 300.0
+    assert_compacted_plateau(Xc, frames[-1], U, t_end, w)
 
 
 @pytest.mark.parametrize("u_p", [50.0, 150.0])
