@@ -1,11 +1,14 @@
-"""Quasi-static relaxation of a packing in a fixed periodic cell (FIRE).
+"""Quasi-static relaxation of a packing in a fixed periodic cell (FIRE 2.0).
 
-FIRE (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201, 2006), with the
-semi-implicit Euler ordering of Guenole et al. (2020): unit masses (only the path to the
-minimum matters), v += dt f; mix v towards f while the power P = f.v stays positive;
-on P <= 0 stop (v = 0), halve dt and reset the mixing.  The time step is capped by the
-current stiffest contact, dt <= 0.3 / sqrt(k_max) [s for unit mass], and a step moves a
-particle by at most 1 % of the smallest radius.
+FIRE (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201, 2006) in the FIRE 2.0
+form of Guenole, Noehring, Vaid, Houlle, Xie, Prakash & Bitzek (Comput. Mater. Sci. 175,
+109584, 2020): semi-implicit Euler, unit masses (only the path to the minimum matters),
+the mixing v <- (1 - a) v + a |v| f/|f| while the power P = f.v stays positive, and on
+P <= 0 a half step back, v = 0, dt halved and the mixing reset; N_delay = 20 steps
+before dt grows (and no dt shrink in the first 20), a0 = 0.25 -- the defaults of LAMMPS
+``min_style fire``. Time steps are set from the current stiffest contact k_max:
+dt0 = 0.1 / sqrt(k_max), dt_max = 1 / sqrt(k_max) [s for unit mass]; a step moves no
+particle by more than 4 % of the smallest radius (LAMMPS ``dmax`` 0.02 d_min).
 
 Stopping rule: max_i |f_i| <= force_tol_rel * mean contact force |F_c| (a packing with
 no contacts has no forces and is converged).  ``max_iter`` caps the iterations; a
@@ -44,10 +47,34 @@ def _max_norm(f):
     return math.sqrt(m)
 
 
+#: FIRE 2.0 parameters (Guenole et al. 2020, Table 1; the LAMMPS ``min_style fire`` defaults)
+FIRE_N_DELAY = 20  # steps with P > 0 before dt may grow; no dt shrink in the first ones
+FIRE_DT_GROW = 1.1
+FIRE_DT_SHRINK = 0.5
+FIRE_ALPHA0 = 0.25
+FIRE_ALPHA_SHRINK = 0.99
+FIRE_DT0 = 0.1  # initial dt x sqrt(k_max) [unit mass]
+FIRE_DT_MAX = 1.0  # largest dt x sqrt(k_max) (LAMMPS tmax = 10 x the initial dt)
+FIRE_DT_MIN = 0.002  # smallest dt x sqrt(k_max) (LAMMPS tmin = 0.02 x the initial dt)
+FIRE_DMAX_REL = 0.04  # largest move per step / smallest radius (LAMMPS dmax 0.02 d_min)
+
+
 @njit(cache=True)
 def fire_relax(positions, radii, cell, material, kind, params, force_tol_rel, force_tol_abs,
                max_iter, forces, stress, info):
-    """FIRE minimisation of the contact energy at fixed cell; positions updated in place.
+    """FIRE 2.0 minimisation of the contact energy at fixed cell; positions updated in place.
+
+    Guenole et al. (2020), Algorithm 2 with the semi-implicit Euler step, unit masses:
+    with P = f . v (old v, new f),
+      P > 0:  v <- (1 - a) (v + dt f) + a |v| f / |f|; after N_delay such steps in a row
+              dt <- min(1.1 dt, dt_max), a <- 0.99 a;
+      P <= 0: (after the first N_delay steps) dt <- max(dt / 2, dt_min), a <- a0;
+              x <- x - dt v / 2 (half step back), v <- 0, forces re-evaluated;
+      x <- x + dt v.
+    dt0 = 0.1 / sqrt(k_max), dt_max = 1 / sqrt(k_max), dt_min = 0.002 / sqrt(k_max) with
+    k_max the current stiffest contact [N/m]; the step dt is cut so that no particle
+    moves by more than 0.04 R_min (estimated from the velocity before the step).
+    Every force evaluation counts as one iteration.
 
     Converged when max |f_i| <= max(force_tol_rel * mean contact force, force_tol_abs).
     Returns (iterations, converged (0/1), max |f_i| [N]); forces, stress, info hold the
@@ -56,16 +83,12 @@ def fire_relax(positions, radii, cell, material, kind, params, force_tol_rel, fo
     """
     n = positions.shape[0]
     v = np.zeros((n, 3))
-    n_min = 5
-    f_inc = 1.1
-    f_dec = 0.5
-    a_start = 0.1
-    f_a = 0.99
-    a = a_start
-    n_pos = 0
-    dmax = 0.01 * np.min(radii)
+    a = FIRE_ALPHA0
+    dmax = FIRE_DMAX_REL * np.min(radii)
     dt = -1.0
     it = 0
+    last_negative = 0
+    fresh = True  # v = 0: start (or restart after P <= 0) of a downhill run
     fmax = 0.0
     while True:
         contact_forces(positions, radii, cell, material, kind, params, forces, stress, info)
@@ -77,16 +100,11 @@ def fire_relax(positions, radii, cell, material, kind, params, force_tol_rel, fo
             return it, 1, fmax
         if it >= max_iter:
             return it, 0, fmax
-        kmax = info[INFO_MAX_STIFF]
-        dt_max = 0.3 / math.sqrt(kmax) if kmax > 0.0 else 1.0
+        it += 1
+        root_k = math.sqrt(info[INFO_MAX_STIFF])
         if dt < 0.0:
-            dt = 0.1 * dt_max
-        if dt > dt_max:
-            dt = dt_max
-        # semi-implicit Euler velocity update
-        for i in range(n):
-            for k in range(3):
-                v[i, k] += dt * forces[i, k]
+            dt = FIRE_DT0 / root_k
+        dt = min(dt, FIRE_DT_MAX / root_k)
         P = 0.0
         vn = 0.0
         fn = 0.0
@@ -95,38 +113,61 @@ def fire_relax(positions, radii, cell, material, kind, params, force_tol_rel, fo
                 P += forces[i, k] * v[i, k]
                 vn += v[i, k] * v[i, k]
                 fn += forces[i, k] * forces[i, k]
-        if P > 0.0:
-            sc = a * math.sqrt(vn) / math.sqrt(fn) if fn > 0.0 else 0.0
-            for i in range(n):
-                for k in range(3):
-                    v[i, k] = (1.0 - a) * v[i, k] + sc * forces[i, k]
-            n_pos += 1
-            if n_pos > n_min:
-                dt = min(dt * f_inc, dt_max)
-                a *= f_a
+        mix = False
+        if fresh:
+            fresh = False
+            last_negative = it
+        elif P > 0.0:
+            mix = True
+            if it - last_negative > FIRE_N_DELAY:
+                dt = min(dt * FIRE_DT_GROW, FIRE_DT_MAX / root_k)
+                a *= FIRE_ALPHA_SHRINK
         else:
-            n_pos = 0
-            dt *= f_dec
-            a = a_start
+            last_negative = it
+            if it > FIRE_N_DELAY:
+                a = FIRE_ALPHA0
+                dt = max(dt * FIRE_DT_SHRINK, FIRE_DT_MIN / root_k)
+            # half step back, stop; the forces are re-evaluated at the new positions
             for i in range(n):
                 for k in range(3):
+                    positions[i, k] -= 0.5 * dt * v[i, k]
                     v[i, k] = 0.0
-        # move, capped, wrapped
+            _wrap(positions, cell)
+            fresh = True
+            continue
+        # step limited so that no particle moves more than dmax
+        vmax2 = 0.0
         for i in range(n):
-            dx = dt * v[i, 0]
-            dy = dt * v[i, 1]
-            dz = dt * v[i, 2]
-            d = math.sqrt(dx * dx + dy * dy + dz * dz)
-            s = 1.0 if d <= dmax else dmax / d
-            positions[i, 0] += s * dx
-            positions[i, 1] += s * dy
-            positions[i, 2] += s * dz
+            if mix:
+                s = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]
+            else:
+                s = dt * dt * (forces[i, 0] * forces[i, 0] + forces[i, 1] * forces[i, 1]
+                               + forces[i, 2] * forces[i, 2])
+            if s > vmax2:
+                vmax2 = s
+        vmax = math.sqrt(vmax2)
+        dtv = dt if dt * vmax <= dmax else dmax / vmax
+        c1 = 1.0 - a
+        c2 = a * math.sqrt(vn / fn) if (mix and fn > 0.0) else 0.0
+        for i in range(n):
             for k in range(3):
-                x = positions[i, k] % cell[k]
-                if x >= cell[k]:
-                    x = 0.0
-                positions[i, k] = x
-        it += 1
+                vik = v[i, k] + dtv * forces[i, k]
+                if mix:
+                    vik = c1 * vik + c2 * forces[i, k]
+                v[i, k] = vik
+                positions[i, k] += dtv * vik
+        _wrap(positions, cell)
+
+
+@njit(cache=True)
+def _wrap(positions, cell):
+    """Centres back into [0, L) per axis (in place)."""
+    for i in range(positions.shape[0]):
+        for k in range(3):
+            x = positions[i, k] % cell[k]
+            if x >= cell[k]:
+                x = 0.0
+            positions[i, k] = x
 
 
 @dataclass(frozen=True)
