@@ -34,7 +34,8 @@ from micro.kernels import (
     contact_forces,
 )
 
-__all__ = ["RelaxResult", "relax", "evaluate", "check_initial_overlaps", "fire_relax"]
+__all__ = ["RelaxResult", "relax", "evaluate", "check_initial_overlaps", "fire_relax",
+           "fire_relax_reference"]
 
 
 @njit(cache=True)
@@ -168,6 +169,67 @@ def _wrap(positions, cell):
             if x >= cell[k]:
                 x = 0.0
             positions[i, k] = x
+
+
+def fire_relax_reference(positions, radii, cell, material, kind, params, force_tol_rel,
+                         force_tol_abs, max_iter, forces, stress, info):
+    """NumPy twin of :func:`fire_relax` (same signature, same algorithm, same results up
+    to round-off), on the reference contact kernel :mod:`micro.kernels_reference`."""
+    from micro.kernels_reference import contact_forces as contact_forces_reference
+
+    v = np.zeros_like(positions)
+    a, dt, it, last_negative, fresh = FIRE_ALPHA0, -1.0, 0, 0, True
+    dmax = FIRE_DMAX_REL * float(np.min(radii))
+    while True:
+        contact_forces_reference(positions, radii, cell, material, kind, params, forces,
+                                 stress, info)
+        fmax = float(np.sqrt(np.max(np.sum(forces * forces, axis=1))))
+        if not math.isfinite(fmax):
+            return it, -1, fmax
+        nc = info[INFO_CONTACTS]
+        if nc == 0.0 or fmax <= max(force_tol_rel * info[INFO_SUM_FORCE] / nc, force_tol_abs):
+            return it, 1, fmax
+        if it >= max_iter:
+            return it, 0, fmax
+        it += 1
+        root_k = math.sqrt(info[INFO_MAX_STIFF])
+        dt = min(FIRE_DT0 / root_k if dt < 0.0 else dt, FIRE_DT_MAX / root_k)
+        power = float(np.sum(forces * v))
+        mix = False
+        if fresh:
+            fresh, last_negative = False, it
+        elif power > 0.0:
+            mix = True
+            if it - last_negative > FIRE_N_DELAY:
+                dt = min(dt * FIRE_DT_GROW, FIRE_DT_MAX / root_k)
+                a *= FIRE_ALPHA_SHRINK
+        else:
+            last_negative = it
+            if it > FIRE_N_DELAY:
+                a = FIRE_ALPHA0
+                dt = max(dt * FIRE_DT_SHRINK, FIRE_DT_MIN / root_k)
+            positions -= 0.5 * dt * v
+            v[:] = 0.0
+            _wrap_reference(positions, cell)
+            fresh = True
+            continue
+        speed = np.sqrt(np.sum(v * v, axis=1)) if mix else dt * np.sqrt(
+            np.sum(forces * forces, axis=1))
+        vmax = float(np.max(speed))
+        dtv = dt if dt * vmax <= dmax else dmax / vmax
+        vn, fn = float(np.sum(v * v)), float(np.sum(forces * forces))
+        v += dtv * forces
+        if mix:
+            v *= 1.0 - a
+            v += (a * math.sqrt(vn / fn) if fn > 0.0 else 0.0) * forces
+        positions += dtv * v
+        _wrap_reference(positions, cell)
+
+
+def _wrap_reference(positions, cell):
+    wrapped = np.mod(positions, cell)
+    wrapped[wrapped >= cell] = 0.0
+    positions[:] = wrapped
 
 
 @dataclass(frozen=True)
