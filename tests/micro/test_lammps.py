@@ -144,15 +144,17 @@ def test_granular_hertz_damped_dynamics_approaches_the_minimiser():
     """pair_style granular (no energy) relaxed by damped dynamics vs the same Hertz law
     through lepton + minimize, same packing and protocol: p and energy within 1e-6.
 
-    The start is a compressed jittered BCC pre-relaxed by our DEM: from an unrelaxed
-    start the damped dynamics (with inertia) and the minimiser can fall into different
-    minima of this multi-stable packing, which is physics, not an error of either."""
+    The start is a compressed jittered FCC pre-relaxed by our DEM. FCC relaxes back to
+    its lattice; a jittered BCC is multi-stable (docs/model/dem.md): from its lower-energy
+    minimum (the one FIRE 2.0 finds) damped dynamics, with inertia, and the minimiser fall
+    into different minima at the first step (23-40 % apart over four seeds), which is
+    physics, not an error of either, so it cannot test the relaxation route."""
     from micro.relax import relax
 
     law = HertzLaw(E=200e9, nu=0.3)
-    start = pk.jittered(pk.bcc(cells=2, diameter=D).scaled_to_alpha(1.40), 0.002 * D, seed=5)
+    start = pk.jittered(pk.fcc(cells=2, diameter=D).scaled_to_alpha(1.30), 0.002 * D, seed=5)
     packing = relax(start, law, force_tol_rel=1e-10).packing
-    prot = CompressionProtocol(alpha_min=1.36, steps=4, force_tol_rel=1e-7)
+    prot = CompressionProtocol(alpha_min=1.26, steps=4, force_tol_rel=1e-7)
     ref = compress_lammps(packing, law, prot)
     damped = compress_lammps(packing, law, prot, pair="granular")
     assert "granular" in damped.provenance["pair_style"]
