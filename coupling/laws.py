@@ -58,27 +58,20 @@ VALIDATION_POINTS = 2001
 # kernels: vectorised evaluation through the solver's dispatch (macro.crush)
 
 
-@njit(cache=True)
-def _pressure_array(kind, params, alpha):
-    out = np.empty(alpha.size)
-    for i in range(alpha.size):
-        out[i] = crush_pressure(kind, params, alpha[i])
-    return out
+_PRESSURE, _DPDALPHA, _ALPHA = 0, 1, 2
 
 
 @njit(cache=True)
-def _dpdalpha_array(kind, params, alpha):
-    out = np.empty(alpha.size)
-    for i in range(alpha.size):
-        out[i] = crush_dpdalpha(kind, params, alpha[i])
-    return out
-
-
-@njit(cache=True)
-def _alpha_array(kind, params, p):
-    out = np.empty(p.size)
-    for i in range(p.size):
-        out[i] = crush_alpha(kind, params, p[i])
+def _crush_array(what, kind, params, x):
+    """crush_pressure (what = 0), crush_dpdalpha (1) or crush_alpha (2) over an array."""
+    out = np.empty(x.size)
+    for i in range(x.size):
+        if what == _PRESSURE:
+            out[i] = crush_pressure(kind, params, x[i])
+        elif what == _DPDALPHA:
+            out[i] = crush_dpdalpha(kind, params, x[i])
+        else:
+            out[i] = crush_alpha(kind, params, x[i])
     return out
 
 
@@ -91,9 +84,10 @@ def _learned_w_array(kind, params, alpha):
     return w, dw
 
 
-def _apply(fn_array, kind, params, x):
+def _apply(what, kind, params, x):
+    """The crush-curve function ``what`` of (kind, params) at x (scalar or array)."""
     arr = np.asarray(x, dtype=np.float64)
-    out = fn_array(kind, params, np.ascontiguousarray(arr.ravel()))
+    out = _crush_array(what, kind, params, np.ascontiguousarray(arr.ravel()))
     if arr.ndim == 0:
         return float(out[0])
     return out.reshape(arr.shape)
@@ -166,15 +160,15 @@ class RVELaw:
 
     def pressure(self, alpha):
         """p(alpha) [Pa]."""
-        return _apply(_pressure_array, self.kind, self.params, alpha)
+        return _apply(_PRESSURE, self.kind, self.params, alpha)
 
     def dpdalpha(self, alpha):
         """dp/dalpha [Pa] (<= 0)."""
-        return _apply(_dpdalpha_array, self.kind, self.params, alpha)
+        return _apply(_DPDALPHA, self.kind, self.params, alpha)
 
     def alpha_of(self, p):
         """Inverse alpha(p): alpha0 for p <= 0, 1 above the pressure at alpha = 1."""
-        return _apply(_alpha_array, self.kind, self.params, p)
+        return _apply(_ALPHA, self.kind, self.params, p)
 
     def rescaled(self, alpha0_new: float) -> RVELaw:
         """The law mapped onto [1, alpha0_new] by the affine map of (alpha - 1).
