@@ -7,6 +7,7 @@ output_interval = 0.5e-6  # s
 dt_safety = 0.8           # optional, 0 < s <= 1
 dt = 1e-9                 # optional fixed step [s]; refused if above the stable step
 area = 4e-5               # optional A0 [m2]
+subcycle = false          # optional: coarse and fine time-step groups (docs/model/solver.md)
 
 [[body]]                  # bodies in the order of impact, laid end to end
 name = "projectile"
@@ -19,7 +20,8 @@ record = ["stress_xx"]    # optional element fields to write
 
 [[contact]]               # optional; default: every consecutive pair
 between = ["projectile", "plunger"]
-stiffness = 1e16          # N/m3
+kind = "penalty"          # optional: "penalty" (default) or "tie"
+stiffness = 1e16          # N/m3, or "auto" (as stiff as the stiffer adjacent element)
 ```
 
 Porous bodies also take ``rve`` ("ch" Carroll-Holt, "ch_full", "dense", or anything a
@@ -63,11 +65,12 @@ K1_DEFAULT = 1e16
 K2_DEFAULT = 1e14
 """Plunger-specimen penalty stiffness [N/m3] (Section 4.1)."""
 
-RUN_KEYS = ("t_end", "output_interval", "dt_safety", "dt", "area")
+RUN_KEYS = ("t_end", "output_interval", "dt_safety", "dt", "area", "subcycle")
 BODY_KEYS = ("name", "length", "elements", "velocity", "material", "rve", "beta_c",
              "viscosity", "heating", "porosity_solver", "n_table", "fixed_end", "record")
 POROUS_KEYS = ("rve", "heating", "porosity_solver", "n_table")
-CONTACT_KEYS = ("between", "stiffness")
+CONTACT_KEYS = ("between", "kind", "stiffness")
+CONTACT_KINDS = ("penalty", "tie")
 HEATING = tuple(HEATING_FLAGS)
 POROSITY_SOLVER_DEFAULT = "table"
 
@@ -140,13 +143,15 @@ def _material_fields(material):
 @dataclass(frozen=True)
 class RunSpec:
     """``[run]``: t_end and output_interval [s]; dt_safety (0 < s <= 1) on the stable
-    step; dt [s] a fixed step (None: adaptive); area [m2] the common cross-section A0."""
+    step; dt [s] a fixed step (None: adaptive); area [m2] the common cross-section A0;
+    subcycle: multi-time-stepping of coarse and fine body groups (not with dt)."""
 
     t_end: float
     output_interval: float
     dt_safety: float = DEFAULT_DT_SAFETY
     dt: float | None = None
     area: float = DEFAULT_AREA_M2
+    subcycle: bool = False
 
     @classmethod
     def from_data(cls, data: dict) -> RunSpec:
@@ -166,7 +171,13 @@ class RunSpec:
         dt = data.get("dt")
         dt = None if dt is None else _num("[run]", "dt", dt, 0.0)
         area = _num("[run]", "area", data.get("area", DEFAULT_AREA_M2), 0.0)
-        return cls(t_end, oi, dt_safety, dt, area)
+        subcycle = data.get("subcycle", False)
+        if not isinstance(subcycle, bool):
+            raise ValueError(f"[run]: subcycle = {subcycle!r}; allowed true or false")
+        if subcycle and dt is not None:
+            raise ValueError(f"[run]: subcycle = true with dt = {dt} s; allowed one of them "
+                             "(a fixed step is one group)")
+        return cls(t_end, oi, dt_safety, dt, area, subcycle)
 
     def to_data(self) -> dict:
         d = {"t_end": self.t_end, "output_interval": self.output_interval,
@@ -174,6 +185,8 @@ class RunSpec:
         if self.dt is not None:
             d["dt"] = self.dt
         d["area"] = self.area
+        if self.subcycle:
+            d["subcycle"] = True
         return d
 
 
@@ -285,18 +298,23 @@ class BodySpec:
 
 @dataclass(frozen=True)
 class ContactSpec:
-    """One ``[[contact]]``: the two consecutive bodies (behind, ahead) and the penalty
-    stiffness K [N/m3]."""
+    """One ``[[contact]]``: the two consecutive bodies (behind, ahead), the kind
+    ("penalty" or "tie") and the penalty stiffness K [N/m3] or "auto" (unused by a tie)."""
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | str
+    kind: str = "penalty"
 
     @property
     def key(self) -> str:
         return f"{self.between[0]}__{self.between[1]}"
 
     def to_data(self) -> dict:
-        return {"between": list(self.between), "stiffness": self.stiffness}
+        d = {"between": list(self.between)}
+        if self.kind != "penalty":
+            d["kind"] = self.kind
+        d["stiffness"] = self.stiffness
+        return d
 
 
 @dataclass(frozen=True)
@@ -388,9 +406,14 @@ def scene_from_data(data: dict, source: str = "") -> Scene:
         if (a, bname) in [c.between for c in contacts]:
             raise ValueError(f"[[contact]] between {list(pair)}: declared twice")
         porous = any(bodies[names.index(n)].porous for n in pair)
+        where = f"[[contact]] {a}__{bname}"
+        kind = rc.get("kind", "penalty")
+        if kind not in CONTACT_KINDS:
+            raise ValueError(f"{where}: kind = {kind!r}; allowed {list(CONTACT_KINDS)}")
         K = rc.get("stiffness", K2_DEFAULT if porous else K1_DEFAULT)
-        contacts.append(ContactSpec((a, bname), _num(f"[[contact]] {a}__{bname}", "stiffness",
-                                                     K, 0.0)))
+        if K != "auto":
+            K = _num(where, "stiffness", K, 0.0)
+        contacts.append(ContactSpec((a, bname), K, kind))
     return Scene(run=run, bodies=tuple(bodies), contacts=tuple(contacts), source=source)
 
 
@@ -520,10 +543,11 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
             rest = key[8:]
             pair, _, ckey = rest.rpartition(".")
             match = [c for c in contacts if f"{c['between'][0]}__{c['between'][1]}" == pair]
-            if not match or ckey != "stiffness":
-                raise ValueError(f"edit key {key!r}: allowed contact.<a>__<b>.stiffness with "
-                                 f"<a>__<b> one of {[c.key for c in scene.contacts]}")
-            put(match[0], "stiffness", value)
+            if not match or ckey not in ("stiffness", "kind"):
+                raise ValueError(f"edit key {key!r}: allowed contact.<a>__<b>.stiffness or "
+                                 f".kind with <a>__<b> one of "
+                                 f"{[c.key for c in scene.contacts]}")
+            put(match[0], ckey, value)
         else:
             raise ValueError(f"edit key {key!r} is unknown; allowed {_allowed_edit_keys()}")
     touched_t = any(k in changes for k in ("t_end", "run.t_end"))
@@ -559,9 +583,10 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
             laws[b.name] = info
         built.append(material_body(b.name, x, b.length, b.elements, b.material_obj, **kw))
         x += b.length
-    contacts = [Contact(c.between[0], c.between[1], c.stiffness) for c in scene.contacts]
+    contacts = [Contact(c.between[0], c.between[1], c.stiffness, kind=c.kind)
+                for c in scene.contacts]
     sim = Simulation(built, contacts, area=scene.run.area, dt_safety=scene.run.dt_safety,
-                     dt=scene.run.dt, backend=backend)
+                     dt=scene.run.dt, backend=backend, subcycle=scene.run.subcycle)
     return sim, laws
 
 

@@ -1,9 +1,11 @@
-"""The 1D bar solver's driver: bodies in a line with penalty contacts (Sections 3-4).
+"""The 1D bar solver's driver: bodies in a line with penalty or tie contacts (Secs. 3-4).
 
 :class:`Simulation` assembles the bodies (``macro.bar.bodies``) into the containers of
 ``macro.bar.kernels`` and advances them with its numba kernels (or their NumPy twins,
 ``backend="reference"``); it reports failures with the body, element, time and cause,
-and offers the observables the result files record (energies, fields).
+and offers the observables the result files record (energies, fields). With
+``subcycle`` the bodies are split into a coarse and a fine time-step group
+(``macro.bar.groups``), re-split at every ``advance_to``.
 
 Everything per unit reference area A0 (the common cross-section): masses in kg/m2,
 forces in Pa; the contact force of a pair is K gap A0 [N].
@@ -16,14 +18,21 @@ import math
 import numpy as np
 
 from macro.bar import kernels, reference
+from macro.bar.groups import split_by_stable_step
 from macro.bar.kernels import (
     CL_DT_NEXT,
+    CL_DT_NEXT_FINE,
     CL_DT_STABLE,
     CL_DT_USER,
+    CL_FINE_STEPS,
+    CL_N_GROUPS,
     CL_SAFETY,
     CL_T,
     CL_T_STOP,
     CLOCK_SIZE,
+    CONTACT_BRIDGE,
+    CONTACT_PENALTY,
+    CONTACT_TIE,
     STATUS_DT_UNSTABLE,
     STATUS_DT_VANISHED,
     STATUS_INTERPENETRATION,
@@ -52,19 +61,36 @@ DEFAULT_DT_SAFETY = 0.8
 Gershgorin bound; 0.8 leaves room for stiffening within a step)."""
 
 
-class Contact:
-    """A penalty contact between the last node of body ``a`` and the first of body ``b``.
+CONTACT_KINDS = {"penalty": CONTACT_PENALTY, "tie": CONTACT_TIE}
+"""Contact kinds: a penalty spring, or a tie (the nodes join when they meet and part when
+the interface would pull; no stiffness, no step limit; ``macro.bar.kernels``)."""
+AUTO_STIFFNESS_FACTOR = 1.0
+"""``stiffness = "auto"``: K = this x the larger axial stiffness rho0 c^2 / l0 [N/m3] of
+the two adjacent elements at rest (the spring as stiff as one element: the contact
+node's step is then the element's / sqrt(2); docs/model/solver.md)."""
 
-    ``stiffness`` K [N/m3]: the force is K (x_a - x_b) A0 while x_a > x_b.
+
+class Contact:
+    """A contact between the last node of body ``a`` and the first of body ``b``.
+
+    ``kind`` "penalty": the force is K (x_a - x_b) A0 while x_a > x_b, ``stiffness`` K
+    [N/m3] a number or "auto" (:data:`AUTO_STIFFNESS_FACTOR`); "tie": a kinematic
+    contact (``stiffness`` unused).
     """
 
-    __slots__ = ("a", "b", "stiffness")
+    __slots__ = ("a", "b", "kind", "stiffness")
 
-    def __init__(self, a: str, b: str, stiffness: float):
-        if not (np.isfinite(stiffness) and stiffness > 0.0):
+    def __init__(self, a: str, b: str, stiffness="auto", kind: str = "penalty"):
+        if kind not in CONTACT_KINDS:
+            raise ValueError(f"contact {a}__{b}: kind = {kind!r}; allowed "
+                             f"{sorted(CONTACT_KINDS)}")
+        if kind == "penalty" and stiffness != "auto" and not (
+                isinstance(stiffness, int | float) and np.isfinite(stiffness)
+                and stiffness > 0.0):
             raise ValueError(f"contact {a}__{b}: stiffness = {stiffness} N/m3 is out of "
-                             "range; allowed > 0")
-        self.a, self.b, self.stiffness = a, b, float(stiffness)
+                             "range; allowed > 0 or 'auto'")
+        self.a, self.b, self.kind = a, b, kind
+        self.stiffness = stiffness if stiffness == "auto" else float(stiffness)
 
     @property
     def key(self) -> str:
@@ -84,14 +110,17 @@ def _kernels(backend: str):
 class Simulation:
     """Bodies in a line with penalty contacts, advanced by the central-difference scheme.
 
-    ``dt`` [s] (optional) fixes the step; it is refused (ValueError) if above the
-    stable step at t = 0 and the run stops with FloatingPointError if it becomes
-    unstable later. Otherwise dt = dt_safety x the stable step, updated every step, and at most the step of
-    a MAX_STRAIN_INCREMENT strain increment in any element.
+    ``dt`` [s] (optional) fixes the step (one group); it is refused (ValueError) if above
+    the stable step at t = 0 and the run stops with FloatingPointError if it becomes
+    unstable later. Otherwise each group's step is dt_safety x its stable step, updated
+    every step, and at most the step of a MAX_STRAIN_INCREMENT strain increment in any of
+    its elements. ``subcycle`` = True splits the bodies into a coarse and a fine group
+    (``macro.bar.groups``; opt-in: docs/performance_impact.md gives its measured error
+    and the configurations where impulse multi-time-stepping gains energy).
     """
 
     def __init__(self, bodies, contacts=(), area=DEFAULT_AREA_M2, dt_safety=DEFAULT_DT_SAFETY,
-                 dt=None, backend="numba"):
+                 dt=None, backend="numba", subcycle=False):
         if not bodies:
             raise ValueError("bodies: at least one body is needed")
         names = [b.name for b in bodies]
@@ -108,6 +137,8 @@ class Simulation:
         self.area = float(area)
         self.dt_safety = float(dt_safety)
         self.dt_user = 0.0 if dt is None else float(dt)
+        self.subcycle = bool(subcycle) and self.dt_user == 0.0
+        self.fine_steps = 0
         self._advance, self._force_pass = _kernels(backend)
         self._assemble()
         self.t = 0.0
@@ -132,8 +163,7 @@ class Simulation:
         self.x = X.copy()
         self.v = np.concatenate([np.full(b.X.size, float(b.velocity), dtype=np.float64)
                                  for b in bodies])
-        self.a = np.zeros(n_nodes)
-        self.f = np.zeros(n_nodes)
+        self.f = np.zeros((2, n_nodes))
         self.mass = np.concatenate([lumped_masses(b.X, b.rho0) for b in bodies])
         self.inv_mass = 1.0 / self.mass
         for k, b in enumerate(bodies):
@@ -167,7 +197,8 @@ class Simulation:
         self.sig = np.zeros((n_elem, 3))
         self.c_el = np.zeros(n_elem)
         self.w_el = np.zeros(n_elem)
-        ca, cb, cea, ceb, cK = [], [], [], [], []
+        self.dt_el = np.zeros(n_elem)
+        ca, cb, cea, ceb, cK, ckind = [], [], [], [], [], []
         for c in self.contacts:
             if c.a not in index or c.b not in index:
                 raise ValueError(f"contact {c.key}: unknown body; bodies are {list(index)}")
@@ -176,43 +207,110 @@ class Simulation:
             cb.append(self.node_offset[kb])
             cea.append(self.elem_offset[ka + 1] - 1)
             ceb.append(self.elem_offset[kb])
-            cK.append(c.stiffness)
+            if c.kind == "tie" and (self.inv_mass[ca[-1]] == 0.0
+                                    or self.inv_mass[cb[-1]] == 0.0):
+                raise ValueError(f"contact {c.key}: kind = 'tie' at a fixed node; allowed "
+                                 "'penalty' there")
+            cK.append(0.0 if c.kind == "tie" or c.stiffness == "auto" else c.stiffness)
+            ckind.append(CONTACT_KINDS[c.kind])
+        nc = len(cK)
         self.contact_K = np.array(cK, dtype=np.float64)
-        self.contact_f = np.zeros(len(cK))
+        self.contact_f = np.zeros(nc)
         self.status = np.zeros(2, dtype=np.int64)
         self.clock = np.zeros(CLOCK_SIZE)
-        self.nodes = Nodes(self.x, self.v, self.a, self.f)
-        self.mesh = Mesh(elem_node, elem_body, l0, self.mass, self.inv_mass)
+        self.nodes = Nodes(self.x, self.v, self.f)
+        self.mesh = Mesh(elem_node, elem_body, l0, self.mass, self.inv_mass,
+                         np.arange(n_elem, dtype=np.int64),
+                         np.array([0, n_elem, n_elem], dtype=np.int64))
         self.body_table = Bodies(
             np.array([b.kind for b in bodies], dtype=np.int64), body_params,
             np.array([b.rho0 for b in bodies], dtype=np.float64),
             np.array([b.beta_c for b in bodies], dtype=np.float64),
             np.array([b.viscosity for b in bodies], dtype=np.float64))
         self.elements = Elements(self.state, self.F11, self.P11, self.sig, self.c_el,
-                                 self.w_el)
+                                 self.w_el, self.dt_el)
         self.contact_table = Contacts(
             np.array(ca, dtype=np.int64), np.array(cb, dtype=np.int64),
             np.array(cea, dtype=np.int64), np.array(ceb, dtype=np.int64), self.contact_K,
-            self.contact_f)
+            self.contact_f, np.array(ckind, dtype=np.int64), np.zeros(nc, dtype=np.int64),
+            np.zeros(nc), np.zeros(nc), np.full(nc, np.inf))
 
     def _containers(self):
         return (self.nodes, self.mesh, self.body_table, self.elements, self.contact_table,
                 self.area, self.status)
 
     def _initialize(self):
-        dt_stable = self._force_pass(0.0, *self._containers())
+        self._force_pass(0, 0.0, *self._containers())
         self._check_status()
-        self.a[:] = self.f * self.inv_mass
-        self.dt_stable = float(dt_stable)
+        auto = [k for k, c in enumerate(self.contacts)
+                if c.kind == "penalty" and c.stiffness == "auto"]
+        if auto:
+            # element axial stiffness rho0 c^2 / l0 at rest [N/m3]; c from the pass above
+            el = self.mesh
+            k_el = self.body_table.rho0[el.elem_body] * self.c_el ** 2 / el.l0
+            ct = self.contact_table
+            for k in auto:
+                self.contact_K[k] = AUTO_STIFFNESS_FACTOR * max(k_el[ct.ea[k]],
+                                                                k_el[ct.eb[k]])
+            self._force_pass(0, 0.0, *self._containers())
+            self._check_status()
+        self.dt_stable = min(float(np.min(self.dt_el)), float(np.min(
+            self.contact_table.dt, initial=np.inf)))
         if self.dt_user > 0.0:
             if self.dt_user > self.dt_stable:
                 raise ValueError(f"dt = {self.dt_user:.6g} s is above the stable time step "
                                  f"{self.dt_stable:.6g} s of this scene; allowed <= "
                                  f"{self.dt_stable:.6g} s (or leave dt unset)")
-            self.dt_next = self.dt_user
-        else:
-            cap = float(kernels.strain_increment_step(self.v, self.mesh))
-            self.dt_next = min(self.dt_safety * self.dt_stable, cap)
+        self._regroup()
+
+    def _regroup(self):
+        """Split elements and contacts into the coarse and fine groups from their last
+        stable steps, rebuild each group's nodal forces from the stored stresses P11 and
+        penalty gaps (no material update), and set each group's next step."""
+        n_el = self.dt_el.size
+        ct = self.contact_table
+        fine_e = np.zeros(n_el, dtype=bool)
+        fine_c = np.zeros(ct.a.size, dtype=bool)
+        if self.subcycle:
+            fine_e, fine_c = split_by_stable_step(self.dt_el, self.mesh.elem_body, ct,
+                                                  self.x.size)
+        two = bool(fine_e.any())
+        members = np.concatenate([np.flatnonzero(~fine_e), np.flatnonzero(fine_e)])
+        self.mesh.group_elems[:] = members
+        self.mesh.group_offset[:] = [0, n_el - int(fine_e.sum()), n_el]
+        body = self.mesh.elem_body
+        fine_body = np.zeros(len(self.bodies), dtype=bool)
+        fine_body[body[fine_e]] = True
+        bridge = fine_c & ~(fine_body[body[ct.ea]] & fine_body[body[ct.eb]])
+        ct.group[:] = np.where(bridge, CONTACT_BRIDGE, fine_c.astype(np.int64))
+        self.f[:] = 0.0
+        en = self.mesh.elem_node
+        for g, sel in ((0, ~fine_e), (1, fine_e)):
+            e = np.flatnonzero(sel)
+            np.add.at(self.f[g], en[e], self.P11[e])
+            np.add.at(self.f[g], en[e] + 1, -self.P11[e])
+        gap = self.x[ct.a] - self.x[ct.b]
+        pen = (ct.kind == CONTACT_PENALTY) & (gap > 0.0)
+        for k in np.flatnonzero(pen):
+            fc = ct.K[k] * gap[k]
+            g = 1 if fine_c[k] else 0
+            self.f[g, ct.a[k]] -= fc
+            self.f[g, ct.b[k]] += fc
+        self.clock[CL_N_GROUPS] = 2.0 if two else 1.0
+        if self.dt_user > 0.0:
+            self.dt_next = self.dt_next_fine = self.dt_user
+            return
+        pen_c = ct.kind == CONTACT_PENALTY
+        steps = []
+        for g, sel_e, sel_c in ((0, ~fine_e, (~fine_c | bridge) & pen_c),
+                                (1, fine_e, fine_c & pen_c)):
+            dt_g = min(float(np.min(self.dt_el[sel_e], initial=np.inf)),
+                       float(np.min(ct.dt[sel_c], initial=np.inf)))
+            cap = float(kernels.strain_increment_step(g, self.v, self.mesh))
+            steps.append(min(self.dt_safety * dt_g, cap))
+        self.dt_next, self.dt_next_fine = steps
+        if not np.isfinite(self.dt_next):
+            self.dt_next = self.dt_next_fine
 
     # stepping ------------------------------------------------------------------
     def _locate(self, e):
@@ -235,7 +333,7 @@ class Simulation:
             raise FloatingPointError(
                 f"contact {c.a}/{c.b}: the penalty overlap exceeds an adjacent element's "
                 f"length at t = {self.t:.6g} s (step {self.steps}); stiffness = "
-                f"{c.stiffness:.3g} N/m3 is too soft for this impact: raise it")
+                f"{self.contact_K[e]:.3g} N/m3 is too soft for this impact: raise it")
         name, local = self._locate(e)
         what = "non-finite stress or wave speed" if code == STATUS_NONFINITE else \
             "inverted (or non-finite) element"
@@ -259,12 +357,15 @@ class Simulation:
         clock[CL_T] = self.t
         clock[CL_T_STOP] = float(t_stop)
         clock[CL_DT_NEXT] = self.dt_next
+        clock[CL_DT_NEXT_FINE] = self.dt_next_fine
         clock[CL_DT_USER] = self.dt_user
         clock[CL_SAFETY] = self.dt_safety
         steps = self._advance(clock, *self._containers())
         self.steps += int(steps)
+        self.fine_steps += int(clock[CL_FINE_STEPS])
         self.t = float(clock[CL_T])
         self.dt_next = float(clock[CL_DT_NEXT])
+        self.dt_next_fine = float(clock[CL_DT_NEXT_FINE])
         self._check_status()
         if not (np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.v))):
             bad = int(np.flatnonzero(~(np.isfinite(self.x) & np.isfinite(self.v)))[0])
@@ -272,18 +373,24 @@ class Simulation:
             raise FloatingPointError(f"non-finite position/velocity in body "
                                      f"'{self.bodies[k].name}', node "
                                      f"{bad - self.node_offset[k]}, at t = {self.t:.6g} s")
+        self._regroup()
         return int(steps)
 
     # observables ---------------------------------------------------------------
     def energies(self) -> dict:
-        """Kinetic, internal, contact and total energy [J/m2] and momentum [kg/(m s)]."""
+        """Kinetic, internal, contact (penalty springs), contact_loss (tie collisions) and
+        total energy [J/m2] and momentum [kg/(m s)]."""
         kin = 0.5 * float(np.sum(self.mass * self.v ** 2))
         internal = float(np.sum(self.w_el))
-        gap = self.x[self.contact_table.a] - self.x[self.contact_table.b]
-        contact = 0.5 * float(np.sum(self.contact_K * np.where(gap > 0.0, gap, 0.0) ** 2))
+        ct = self.contact_table
+        gap = self.x[ct.a] - self.x[ct.b]
+        gap = np.where((gap > 0.0) & (ct.kind == CONTACT_PENALTY), gap, 0.0)
+        contact = 0.5 * float(np.sum(self.contact_K * gap ** 2))
+        loss = float(np.sum(ct.loss))
         mom = float(np.sum(self.mass * self.v))
         return {"kinetic": kin, "internal": internal, "contact": contact,
-                "total": kin + internal + contact, "momentum": mom}
+                "contact_loss": loss, "total": kin + internal + contact + loss,
+                "momentum": mom}
 
     def body_nodes(self, k):
         return slice(self.node_offset[k], self.node_offset[k + 1])
