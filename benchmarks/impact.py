@@ -7,6 +7,10 @@ material (each body alone, driven at 130 m/s against a rigid wall); the numba /
 NumPy-reference ratio measured in the same process on a shortened run; the cost of
 the optional pieces against the base (heating off, porosity table): heating, artificial
 viscosity, the porosity solve, the result file recording only the interface or everything.
+Also: the paper run beside a bare elastic kernel of the same geometry (every body
+Hencky-elastic with its own density and modulus, no viscosity, the same contacts), as
+ns per element update and their ratio from one run; and the step policies (one group
+with the paper's penalty, penalty "auto", tie; subcycled) as element updates and CPU.
 Results are recorded in docs/performance_impact.md.
 
     .venv/bin/python benchmarks/impact.py [--quick]
@@ -134,6 +138,49 @@ def specimen_breakdown(n=100_000, dt=1e-9):
     return out
 
 
+def bare_elastic(scene, sim):
+    """The scene's geometry with every body Hencky-elastic with the density and the
+    uniaxial-strain modulus rho0 c^2 of its material at rest (c from ``sim``, nu = 0.3), no
+    artificial viscosity, the same contacts: the floor the kernels cost without physics."""
+    from macro.bar.bodies import elastic_body
+    from macro.bar.solver import Contact
+
+    nu = 0.3
+    bodies, x = [], -scene.bodies[0].length
+    for k, b in enumerate(scene.bodies):
+        rho = float(sim.body_table.rho0[k])
+        M = rho * float(sim.c_el[sim.body_elements(k)][0]) ** 2
+        E = M * (1 + nu) * (1 - 2 * nu) / (1 - nu)
+        bodies.append(elastic_body(b.name, x, b.length, b.elements, rho, E, nu,
+                                   velocity=b.velocity, viscosity=0.0))
+        x += b.length
+    contacts = [Contact(c.between[0], c.between[1], c.stiffness, kind=c.kind)
+                for c in scene.contacts]
+    return Simulation(bodies, contacts)
+
+
+def step_policies(t_end):
+    """(label, element updates, CPU s) of the paper run under each contact and step policy
+    (best of two)."""
+    policies = {
+        "one group, paper penalty": {},
+        "one group, penalty auto": {"stiffness": "auto"},
+        "one group, tie": {"contact.projectile__plunger.kind": "tie",
+                           "contact.plunger__specimen.kind": "tie"},
+        "subcycled, penalty auto": {"stiffness": "auto", "run.subcycle": True},
+        "subcycled, tie": {"contact.projectile__plunger.kind": "tie",
+                           "contact.plunger__specimen.kind": "tie", "run.subcycle": True},
+    }
+    out = []
+    for label, changes in policies.items():
+        best = float("inf")
+        for _ in range(2):
+            sim, _ = build_simulation(paper_scene(changes))
+            best = min(best, timed_run(sim, t_end, cpu=True)[1])
+        out.append((label, sim.element_updates, best))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="30 us instead of 150 us")
@@ -152,6 +199,19 @@ def main():
         print(f"paper scene 130 m/s, heating {heating}, porosity {mode}, {t_end * 1e6:.0f} us: "
               f"wall {wall:.2f} s, CPU {cpu:.2f} s, {sim.steps} steps, {ne} elements, "
               f"{cpu / sim.steps / ne * 1e9:.0f} ns CPU per element-step (mean)")
+
+    scene = paper_scene()
+    paper, _ = build_simulation(scene)
+    bare = bare_elastic(scene, paper)
+    cpu_p = timed_run(paper, t_end, cpu=True)[1]
+    cpu_b = timed_run(bare, t_end, cpu=True)[1]
+    ns_p = cpu_p / paper.element_updates * 1e9
+    ns_b = cpu_b / bare.element_updates * 1e9
+    print(f"paper run {ns_p:.0f} ns CPU per element update ({cpu_p:.2f} s), bare elastic "
+          f"kernel of the same geometry {ns_b:.1f} ns ({cpu_b:.2f} s): ratio {ns_p / ns_b:.0f}x")
+    print(f"step and contact policies, {t_end * 1e6:.0f} us (element updates, CPU best of 2):")
+    for label, updates, cpu in step_policies(t_end):
+        print(f"  {label:<28s} {updates:10d} {cpu:6.2f} s")
 
     sim, text = _paper()
     sim.advance_to(1e-8)

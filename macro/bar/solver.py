@@ -139,6 +139,9 @@ class Simulation:
         self.dt_user = 0.0 if dt is None else float(dt)
         self.subcycle = bool(subcycle) and self.dt_user == 0.0
         self.fine_steps = 0
+        self.element_updates = 0
+        """Element updates (material calls) so far: coarse steps x coarse elements + fine
+        steps x fine elements."""
         self._advance, self._force_pass = _kernels(backend)
         self._assemble()
         self.t = 0.0
@@ -363,6 +366,9 @@ class Simulation:
         steps = self._advance(clock, *self._containers())
         self.steps += int(steps)
         self.fine_steps += int(clock[CL_FINE_STEPS])
+        off = self.mesh.group_offset
+        self.element_updates += int(steps) * int(off[1]) + int(clock[CL_FINE_STEPS]) * int(
+            off[2] - off[1])
         self.t = float(clock[CL_T])
         self.dt_next = float(clock[CL_DT_NEXT])
         self.dt_next_fine = float(clock[CL_DT_NEXT_FINE])
