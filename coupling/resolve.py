@@ -249,3 +249,17 @@ def resolve_law(value, material, cache_dir=None):
 def make_resolver(cache_dir=None):
     """``resolve_law`` with ``cache_dir`` bound: ``law_resolver(value, material)``."""
     return partial(resolve_law, cache_dir=cache_dir)
+
+
+def scene_relative_resolver(folder):
+    """:func:`resolve_law` with law-file paths relative to ``folder`` (the scene file's):
+    a relative ``rve`` path is looked up there, not in the working directory."""
+    folder = Path(folder)
+
+    def resolver(value, material, cache_dir=None):
+        if (isinstance(value, str) and value not in ("ch", "ch_full", "dense", "bcc")
+                and not is_recipe_text(value) and not Path(value).is_absolute()):
+            value = str(folder / value)
+        return resolve_law(value, material, cache_dir)
+
+    return resolver

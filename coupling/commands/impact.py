@@ -27,6 +27,7 @@ def run(args) -> int:
     from macro.results import ResultsWriter, read_results
     from macro.scene import build_simulation, load_scene, packaged_scene
 
+    base = None  # the folder law paths in the scene are relative to
     if args.scene is None:
         scene = packaged_scene("paper")
     elif not Path(args.scene).exists() and "/" not in args.scene and \
@@ -34,13 +35,18 @@ def run(args) -> int:
         scene = packaged_scene(args.scene)
     else:
         scene = load_scene(args.scene)
+        base = Path(args.scene).parent
+    rve = args.rve
+    if rve is not None and Path(rve).is_file():
+        rve = str(Path(rve).resolve())  # typed on the command line: relative to the cwd
     changes = {k: v for k, v in (("velocity", args.velocity), ("beta_c", args.beta_c),
                                  ("elements", args.elements), ("sigma_0", args.sigma0),
-                                 ("rve", args.rve)) if v is not None}
+                                 ("rve", rve)) if v is not None}
     scene = scene.edit(changes)
-    from coupling.resolve import resolve_law
+    from coupling.resolve import resolve_law, scene_relative_resolver
 
-    sim, laws = build_simulation(scene, law_resolver=resolve_law)
+    resolver = resolve_law if base is None else scene_relative_resolver(base)
+    sim, laws = build_simulation(scene, law_resolver=resolver)
     t_end = scene.run.t_end
     wall = time.perf_counter()
     try:

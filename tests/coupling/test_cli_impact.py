@@ -73,3 +73,24 @@ def test_impact_failure_exits_1_and_keeps_the_frames(tmp_path, capsys):
     assert rc == 1 and "body 'plunger'" in err and err.count("\n") == 1
     res = read_results(out)
     assert res.status.startswith("failed: ") and res.time.size >= 1
+
+
+def test_law_path_in_a_scene_is_relative_to_the_scene_folder(tmp_path, capsys, monkeypatch):
+    from coupling.laws import CarrollHolt
+    from macro.material.library import get_material
+
+    m = get_material("nial_30_70")
+    (tmp_path / "laws").mkdir()
+    CarrollHolt(m.mu_s, m.Y, m.alpha0).save(tmp_path / "laws" / "ch.json")
+    (tmp_path / "scenes").mkdir()
+    scene = tmp_path / "scenes" / "s.toml"
+    scene.write_text(SCENE.replace('rve = "ch"', 'rve = "../laws/ch.json"'))
+    assert '"../laws/ch.json"' in scene.read_text()
+    elsewhere = tmp_path / "cwd"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # the path does not resolve from the working directory
+    rc = main(["impact", str(scene), "--out", str(tmp_path / "r.h5")])
+    assert rc == 0, capsys.readouterr().err
+    res = read_results(tmp_path / "r.h5")
+    assert res.law["specimen"]["source"] == "file"
+    assert res.law["specimen"]["file"].endswith("laws/ch.json")
