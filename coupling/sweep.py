@@ -23,6 +23,7 @@ time, status) is written as ``<out>/summary.csv`` and ``<out>/summary.md``.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import itertools
 import json
 import tomllib
@@ -277,6 +278,7 @@ def run_sweep(spec: SweepSpec, out_dir, executor=None, workers: int = 1,
             _error_path(c.path).write_text(json.dumps({"error": c.error}) + "\n")
     pending = [c for c in cases if c.error is None and not is_complete(c.path)]
     pending = list({c.path: c for c in pending}.values())  # identical cases run once
+    n_distinct = len({c.path for c in cases if c.error is None})
     cache = cache_dir if cache_dir is not None else out / "laws"
     if pending:
         with contextlib.ExitStack() as stack:
@@ -296,7 +298,8 @@ def run_sweep(spec: SweepSpec, out_dir, executor=None, workers: int = 1,
         for i, exc in errors:
             _error_path(pending[i].path).write_text(
                 json.dumps({"error": f"{type(exc).__name__}: {exc}"}) + "\n")
-    table = summarize(cases)
+    table = dataclasses.replace(summarize(cases), ran=len(pending),
+                                reused=n_distinct - len(pending))
     table.write(out)
     return table
 
@@ -342,10 +345,14 @@ def _fmt(v, fac=None):
 
 @dataclass(frozen=True)
 class SweepTable:
-    """One row per case (dicts, SI units) and the parameter keys, in case order."""
+    """One row per case (dicts, SI units) and the parameter keys, in case order; ``ran``
+    and ``reused``: the distinct runs this call computed and found finished in the
+    cache."""
 
     rows: tuple
     param_keys: tuple
+    ran: int = 0
+    reused: int = 0
 
     @property
     def failed(self) -> list:

@@ -67,7 +67,8 @@ def run(args) -> int:
                       cache_dir=args.cache)
     n = len(table.rows)
     bad = table.failed
-    print(f"rve sweep: {n - len(bad)} of {n} cases complete -> {out / 'summary.md'}, "
+    print(f"rve sweep: {n - len(bad)} of {n} cases complete ({table.ran} ran, "
+          f"{table.reused} reused from the cache) -> {out / 'summary.md'}, "
           f"{out / 'summary.csv'}")
     for r in bad:
         print(f"rve sweep: case {r['case']} {r['status']}: {r['error']}")

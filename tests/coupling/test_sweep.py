@@ -189,6 +189,7 @@ def test_rerun_submits_nothing_and_touches_no_file(pool_sweep):
     ex = CountingExecutor()
     again = run_sweep(make_spec(grid=GRID, fixed=FIXED), out, executor=ex)
     assert ex.calls == 0
+    assert (again.ran, again.reused) == (0, 4)
     assert {p: os.stat(p).st_mtime_ns for p in files} == before
     assert sorted((out / "runs").glob("*.h5")) == files
     for r1, r2 in zip(table.rows, again.rows, strict=True):
@@ -258,7 +259,9 @@ def test_cli_sweep_and_errors(tmp_path, capsys):
     assert main(args + ["--out", str(tmp_path)]) == 0
     rows = list(csv.DictReader((tmp_path / "summary.csv").open()))
     assert [float(r["velocity"]) for r in rows] == [52.0, 130.0]
-    assert "2 of 2 cases complete" in capsys.readouterr().out
+    assert "2 of 2 cases complete (2 ran, 0 reused from the cache)" in capsys.readouterr().out
+    assert main(args + ["--out", str(tmp_path)]) == 0
+    assert "(0 ran, 2 reused from the cache)" in capsys.readouterr().out
     assert main(["sweep", "--grid", "speed=1,2", "--out", str(tmp_path)]) == 2
     assert "'speed'" in capsys.readouterr().err
     assert main(["sweep", "--grid", "velocity=52", *args[3:], "--set", "run.dt=1e-3",
