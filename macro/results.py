@@ -11,7 +11,9 @@ since the last flush):
 ``time`` [s]; ``bodies/<name>/X`` [m] (nodes); ``bodies/<name>/x`` [m], ``v`` [m/s]
 (frames x nodes); ``bodies/<name>/<field>`` (frames x elements) for the recorded
 fields; the ``bodies`` group's attribute ``order`` (JSON list) keeps the scene order; ``energy/kinetic|internal|contact|total`` [J/m2], ``momentum`` [kg/(m s)] per
-unit area; ``contacts/<a>__<b>/force`` [N].
+unit area; ``energy/<body>/internal|stored|heat`` [J/m2] the energy balance of every
+body that books heat (``Results.energy["<body>/heat"]``...); ``contacts/<a>__<b>/force``
+[N].
 """
 
 from __future__ import annotations
@@ -116,6 +118,9 @@ class ResultsWriter:
                 make(f"{g}/{name}", b.elements)
         for key in ENERGY_KEYS:
             make(f"energy/{key}", None)
+        self._balance = list(sim.body_energy_balance())  # "<body>/internal|stored|heat"
+        for key in self._balance:
+            make(f"energy/{key}", None)
         make("momentum", None)
         for c in sim.contacts:
             make(f"contacts/{c.key}/force", None)
@@ -157,6 +162,8 @@ class ResultsWriter:
                 self._append(f"{g}/{name}", sim.field(k, name))
         en = sim.energies()
         for key in ENERGY_KEYS:
+            self._append(f"energy/{key}", en[key])
+        for key in self._balance:
             self._append(f"energy/{key}", en[key])
         self._append("momentum", en["momentum"])
         for j, c in enumerate(sim.contacts):
@@ -242,6 +249,9 @@ def read_results(path) -> Results:
             bodies[name] = BodyResults(name=name, X=g["X"][()], x=g["x"][()], v=g["v"][()],
                                        fields=fields)
         energy = {k: f[f"energy/{k}"][()] for k in ENERGY_KEYS}
+        for name, g in f["energy"].items():  # per-body balance: energy/<body>/<key>
+            if isinstance(g, h5py.Group):
+                energy.update({f"{name}/{k}": g[k][()] for k in g})
         contacts = {k: f[f"contacts/{k}/force"][()] for k in f.get("contacts", {})}
         return Results(time=f["time"][()], bodies=bodies, energy=energy,
                        momentum=f["momentum"][()], contacts=contacts,

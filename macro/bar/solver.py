@@ -282,8 +282,26 @@ class Simulation:
         gap = self.x[self.contact_table.a] - self.x[self.contact_table.b]
         contact = 0.5 * float(np.sum(self.contact_K * np.where(gap > 0.0, gap, 0.0) ** 2))
         mom = float(np.sum(self.mass * self.v))
-        return {"kinetic": kin, "internal": internal, "contact": contact,
-                "total": kin + internal + contact, "momentum": mom}
+        out = {"kinetic": kin, "internal": internal, "contact": contact,
+               "total": kin + internal + contact, "momentum": mom}
+        out.update(self.body_energy_balance())
+        return out
+
+    def body_energy_balance(self) -> dict:
+        """Energy balance [J/m2] of every body whose material books heat (fields
+        ``stored_energy`` and ``heat``, J/m3 of reference volume): {"<name>/internal": the
+        work of its elements' stresses (the kernel's w_el, as in energy/internal),
+        "<name>/stored": its recoverable elastic energy, "<name>/heat": its heat}
+        (docs/results.md)."""
+        out = {}
+        for k, b in enumerate(self.bodies):
+            if "heat" in b.state_fields and "stored_energy" in b.state_fields:
+                s = self.body_elements(k)
+                l0 = self.mesh.l0[s]
+                out[f"{b.name}/internal"] = float(np.sum(self.w_el[s]))
+                out[f"{b.name}/stored"] = float(np.dot(self.field(k, "stored_energy"), l0))
+                out[f"{b.name}/heat"] = float(np.dot(self.field(k, "heat"), l0))
+        return out
 
     def body_nodes(self, k):
         return slice(self.node_offset[k], self.node_offset[k + 1])

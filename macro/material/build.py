@@ -26,10 +26,12 @@ from macro.material.kinds import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_POROUS
 from macro.material.library import ElasticMaterial, MieGruneisenMaterial, PorousMaterial
 from macro.material.mie_gruneisen import mie_gruneisen_initial_state, mie_gruneisen_params
 from macro.material.porosity.algorithm1 import (
+    BR_DENSE,
     EP_ALPHA0,
     EP_V0,
     EP_VS0,
     ST_ALPHA,
+    ST_BRANCH,
     ST_DENSE,
 )
 from macro.material.porosity.params import (
@@ -63,6 +65,30 @@ from macro.material.strength import (
     j2_params,
 )
 from macro.material.thermal import T0_ROOM_K
+
+
+def energy_fields(ep, rho0, cp, mu_s, nu_s, n_por, heat_columns):
+    """The element fields of a heated porous body's energy balance (functions of the state
+    rows, [J/m3] of reference volume): ``stored_energy`` = rho0 E(porosity row) (the
+    volumetric energy the unloading path returns, ``stored_volumetric_energy_np``) + the
+    Hencky deviatoric elastic energy sigma_eq^2 / (6 mu(phi)) (sigma_eq the equivalent
+    Kirchhoff stress); ``heat`` = rho0 c_p (Delta T^P + Delta T^S)."""
+    from macro.material.moduli import porous_shear_modulus
+    from macro.material.porosity.energy import stored_volumetric_energy_np
+    from macro.material.strength import J2_SIGMA_EQ
+
+    mu_of = getattr(porous_shear_modulus, "py_func", porous_shear_modulus)
+    tp, ts = heat_columns
+    ep = np.array(ep, dtype=np.float64)
+
+    def stored(s):
+        phi = np.maximum(1.0 - 1.0 / s[:, ST_ALPHA], 0.0)
+        mu = mu_of(mu_s, nu_s, phi)
+        sig = s[:, n_por + J2_SIGMA_EQ]
+        return rho0 * stored_volumetric_energy_np(ep, s[:, :n_por]) + sig * sig / (6.0 * mu)
+
+    return {"stored_energy": stored,
+            "heat": lambda s: rho0 * cp * (s[:, tp] + s[:, ts])}
 
 __all__ = ["MaterialPoint", "material_point", "elastic_point", "mie_gruneisen_point",
            "porous_point", "resolve_law"]
@@ -162,6 +188,7 @@ def porous_point(material: PorousMaterial, law=None, heating="off", solver=None,
         ep[EP_ALPHA0] = 1.0
         por0[ST_ALPHA] = 1.0
         por0[ST_DENSE] = 1.0
+        por0[ST_BRANCH] = BR_DENSE
         rho0 = material.rho_s
     j2p = j2_params(material.sigma_0, material.eps0, material.eps_rate0, 1.0 / material.inv_n,
                     1.0 / material.inv_m)
@@ -195,6 +222,8 @@ def porous_point(material: PorousMaterial, law=None, heating="off", solver=None,
         fields["temperature_rise"] = lambda s: s[:, tp] + s[:, ts]
         fields["plastic_temperature_rise"] = tp
         fields["shock_temperature_rise"] = ts
+        fields.update(energy_fields(ep, rho0, material.cp, material.mu_s, material.nu_s,
+                                    n_por, (tp, ts)))
     return MaterialPoint(kind=MAT_POROUS, params=np.concatenate([head, ep, law_params, j2p]),
                          state0=row, rho0=rho0, fields=fields, info=dict(info or {}))
 

@@ -8,14 +8,16 @@ Per element and step (``porous_update``, called through ``macro.material.point``
 3. Deviator from the rate-dependent J2 update (``macro.material.strength.j2_update``) with mu.
 4. Cauchy stress sigma = -p I + dev (Eq. 41) and the longitudinal wave speed
    c = sqrt((K_t + 4/3 mu) / rho), rho = rho0 / J, for the stable step.
-5. Optional heating: plastic (Eq. 53, ``plastic_heating_increment`` with the flow
-   stresses g_n, g_{n+1} and the reference density because the J2 stresses are
-   Kirchhoff stresses) and shock (Eqs. 54-59, ``shock_heating_increment``), the latter
-   only in steps where pores collapse (alpha decreases) or the element is fully dense.
-   Deviation: below the crush onset Algorithm 1 (low-pressure fix, Eq. 30) keeps alpha
-   and lets v_s follow J, i.e. it compresses the solid by the whole porous strain
-   (~2 % at 90 MPa); Eq. 13's Hugoniot term (v0 - v_s) dp_H/dv_s then books hundreds of
-   kelvin for a compression that really closes pores elastically (docs/model/solver.md).
+5. Optional heating (the element's temperature rise, docs/model/thermal.md): all
+   irreversible work becomes heat. Plastic: the J2 step's own dissipation sigma dep
+   (``J2_DW_P``, the equivalent Kirchhoff stress times the plastic increment, per unit
+   reference volume) over rho0 c_p; the paper's Eq. 53 trapezoid of the flow stress g
+   misses the rate factor (g < sigma by 4.7 % at 1e4 /s). Volumetric ("shock" bit, the
+   paper's Delta T^S): the work of Algorithm 1's own loading path that its unloading path
+   cannot return (``macro.material.porosity.energy.volumetric_dissipation``), over c_p.
+   Deviation: the paper books Eq. 13 along the porous Hugoniot only on a new minimum of
+   v_s (Eq. 54); on the low-pressure-fix branch v_s rises while alpha falls, so that
+   rule books (almost) nothing for the pore collapse below p* (docs/model/thermal.md).
 
 Builders (params, state rows, law resolution): ``macro.material.build``.
 """
@@ -24,25 +26,26 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from macro.jit import hot
 from macro.material.moduli import porous_shear_modulus
 from macro.material.porosity.algorithm1 import (
-    EP_Q,
-    EP_QEXP,
+    BR_DENSE,
+    BR_LOAD,
     EP_V0,
-    EP_VS0,
     ST_ALPHA,
-    ST_DENSE,
-    ST_VS,
-    ST_VSMIN_PREV,
+    ST_BRANCH,
+    ST_JN,
+    ST_P,
     porosity_update,
 )
-from macro.material.strength import J2_EPS_P_RATE, J2_G, J2_G_N, J2_STATE_SIZE, j2_update
+from macro.material.porosity.energy import stored_volumetric_energy, volumetric_dissipation
+from macro.material.strength import J2_DW_P, J2_STATE_SIZE, j2_update
 from macro.material.tensor2 import det_block
-from macro.material.thermal import plastic_heating_increment, shock_heating_increment
 
 # params layout (header, then the porosity eos params, the crush law params, J2 params)
-SP_FLAGS = 0  # heating bits: 1 plastic, 2 shock
+SP_FLAGS = 0  # heating bits: 1 plastic, 2 volumetric ("shock")
 SP_MU_S = 1  # solid shear modulus [Pa]
 SP_NU_S = 2  # solid Poisson ratio [-]
 SP_RHO0 = 3  # initial (porous) density [kg/m3]
@@ -84,7 +87,18 @@ def porous_update(params, state, F11, F12, F21, F22, F33, dt):
     kind = int(params[SP_KIND])
     ns = int(params[SP_J2_STATE])
     por = state[0:ns]
-    alpha_n = por[ST_ALPHA]
+    flags = int(params[SP_FLAGS])
+    heat_vol = (flags & HEAT_SHOCK) != 0
+    br_n = 0.0
+    J_n = 0.0
+    p_n = 0.0
+    E_n = 0.0
+    if heat_vol:  # the row before the update, for the work of this step
+        br_n = por[ST_BRANCH]
+        J_n = por[ST_JN]
+        p_n = por[ST_P]
+        if br_n != BR_DENSE:
+            E_n = stored_volumetric_energy(ep, por)
     p, K_t = porosity_update(ep, kind, law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return nan, nan, nan, nan, nan
@@ -100,18 +114,12 @@ def porous_update(params, state, F11, F12, F21, F22, F33, dt):
     rho = rho0 / J
     kt = K_t if K_t > 0.0 else 0.0
     c = math.sqrt((kt + 4.0 / 3.0 * mu) / rho)
-    flags = int(params[SP_FLAGS])
     if flags != 0:
-        itp = int(params[SP_TP])
-        its = int(params[SP_TS])
-        T_n = params[SP_T0] + state[itp] + state[its]
         if flags & HEAT_PLASTIC:
-            state[itp] += plastic_heating_increment(j2s[J2_G_N], j2s[J2_G], j2s[J2_EPS_P_RATE],
-                                                    dt, rho0, params[SP_CP])
-        if flags & HEAT_SHOCK and (alpha < alpha_n or por[ST_DENSE] != 0.0):
-            state[its] += shock_heating_increment(por[ST_VS], por[ST_VSMIN_PREV], T_n,
-                                                  ep[EP_V0], ep[EP_VS0], ep[EP_Q],
-                                                  ep[EP_QEXP], params[SP_CP])
+            state[int(params[SP_TP])] += j2s[J2_DW_P] / (rho0 * params[SP_CP])
+        if heat_vol:
+            state[int(params[SP_TS])] += volumetric_dissipation(ep, por, br_n, J_n, p_n,
+                                                                E_n) / params[SP_CP]
     return -p + d11, -p + d22, -p + d33, d12, c
 
 
@@ -119,12 +127,9 @@ def porous_update_reference(params, state, F11, F12, F21, F22, F33, dt):
     """Plain-Python twin of :func:`porous_update` (same signature and state layout),
     composed of the reference twins of the porosity, J2 and heating kernels and the
     Eq. 15 shear modulus written out here."""
+    from macro.material.porosity.energy import stored_volumetric_energy_np
     from macro.material.porosity.reference import porosity_update_reference
     from macro.material.strength import j2_update_reference
-    from macro.material.thermal import (
-        plastic_heating_increment_reference,
-        shock_heating_increment_reference,
-    )
 
     J = (F11 * F22 - F12 * F21) * F33
     e0, l0, j0 = int(params[SP_EOS_OFF]), int(params[SP_LAW_OFF]), int(params[SP_J2_OFF])
@@ -133,7 +138,8 @@ def porous_update_reference(params, state, F11, F12, F21, F22, F33, dt):
     j2p = params[j0:j0 + int(params[SP_J2_N])]
     ns = int(params[SP_J2_STATE])
     por, j2s = state[:ns], state[ns:]
-    alpha_n = float(por[ST_ALPHA])
+    flags = int(params[SP_FLAGS])
+    before = por.copy()
     p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return (math.nan,) * 5
@@ -145,15 +151,14 @@ def porous_update_reference(params, state, F11, F12, F21, F22, F33, dt):
     d11, d22, d33, d12 = j2_update_reference(j2p, j2s, F11, F12, F21, F22, F33, dt, mu)
     rho0 = params[SP_RHO0]
     c = math.sqrt((max(K_t, 0.0) + 4.0 / 3.0 * mu) / (rho0 / J))
-    flags = int(params[SP_FLAGS])
     if flags:
-        itp, its = int(params[SP_TP]), int(params[SP_TS])
-        T_n = params[SP_T0] + state[itp] + state[its]
+        cp = params[SP_CP]
         if flags & HEAT_PLASTIC:
-            state[itp] += plastic_heating_increment_reference(
-                j2s[J2_G_N], j2s[J2_G], j2s[J2_EPS_P_RATE], dt, rho0, params[SP_CP])
-        if flags & HEAT_SHOCK and (alpha < alpha_n or por[ST_DENSE] != 0.0):
-            state[its] += shock_heating_increment_reference(
-                por[ST_VS], por[ST_VSMIN_PREV], T_n, ep[EP_V0],
-                ep[EP_VS0], ep[EP_Q], ep[EP_QEXP], params[SP_CP])
+            state[int(params[SP_TP])] += j2s[J2_DW_P] / (rho0 * cp)
+        if flags & HEAT_SHOCK:
+            br_n, br = before[ST_BRANCH], por[ST_BRANCH]
+            if not (br_n == BR_DENSE or (br == br_n and br != BR_LOAD)):
+                W = 0.5 * (before[ST_P] + p) * (before[ST_JN] - J) * ep[EP_V0]
+                E = stored_volumetric_energy_np(ep, np.stack([before, por]))
+                state[int(params[SP_TS])] += (W - (E[1] - E[0])) / cp
     return -p + d11, -p + d22, -p + d33, d12, c

@@ -1,8 +1,17 @@
-"""Temperature rise by shock heating and plastic dissipation (paper Eqs. 13, 20, 53-59, 63).
+"""Heating formulas of the paper (Eqs. 13, 20, 53-59, 63) and the heat capacity.
 
-Shock heating (derivation in docs/model/thermal.md). Along the porous Hugoniot
-p_H(v_s) of Eq. 12 the Rankine-Hugoniot energy jump from the porous initial state
-(v0 = alpha0 v_s0, e0) to the compacted state (v = v_s) is
+What the solver books (``macro.material.porous``, derivation in docs/model/thermal.md):
+all irreversible work becomes heat -- the J2 step's own plastic dissipation and the work of
+Algorithm 1's loading path that its unloading path cannot return
+(``macro.material.porosity.energy``). The paper's Hugoniot heating (Eq. 13, booked by
+Eq. 54 on a new minimum of v_s) is kept here for comparison: it is the heating of ONE
+shock from the porous state at rest to the state v_s (the Rankine-Hugoniot energy
+1/2 p_H (v0 - v_s)), not of the model's path, and in the paper's runs it books up to four
+times the work the specimen receives (docs/model/thermal.md).
+
+Shock heating along the porous Hugoniot (Eq. 13). Along p_H(v_s) of Eq. 12 the
+Rankine-Hugoniot energy jump from the porous initial state (v0 = alpha0 v_s0, e0) to the
+compacted state (v = v_s) is
 
     e_H - e0 = 1/2 p_H (v0 - v_s).                                        (Eq. 1, p0 = 0)
 
@@ -15,16 +24,12 @@ p/2 alone, a typo) and v0 the *porous* initial specific volume (Eq. 13 prints v_
 would be the dense solid's Hugoniot and misses the porous heating). The incremental form
 is Eq. 54: only new compression (v_s < v_s,min) heats.
 
-Plastic heating: all plastic work becomes heat (Taylor-Quinney coefficient 1). The plastic
-power per unit current volume of J2 flow is s : D^p = sigma eps_p_dot (sigma the
-equivalent stress of Eq. 18); dividing by the current density rho (mass per current
-volume of the porous mixture) gives the specific power, so
-
-    dT^p/dt = sigma eps_p_dot / (rho c_p),                                  (Eq. 20 fixed)
-
-integrated with the trapezoid rule of Eq. 53. Eq. 20 as printed, (1/c_p) int g eps_p_dot dt,
-has units K kg/m^3: the density is missing. Passing g instead of sigma reproduces the
-paper's (slightly smaller, by (eps_p_dot/eps_p_dot0 + 1)^(1/m)) number.
+Plastic heating (Eq. 20): all plastic work becomes heat (Taylor-Quinney coefficient 1).
+The plastic power per unit current volume of J2 flow is s : D^p = sigma eps_p_dot (sigma
+the equivalent stress of Eq. 18); dividing by the current density rho gives the specific
+power, so dT^p/dt = sigma eps_p_dot / (rho c_p), the trapezoid of Eq. 53. Eq. 20 as
+printed, (1/c_p) int g eps_p_dot dt, has units K kg/m^3: the density is missing; and g
+(the flow stress) is smaller than sigma by the rate factor (eps_p_dot/eps_p_dot0 + 1)^(1/m).
 
 Units: v in m^3/kg, p in Pa, T in K, c in J/(kg K), rho in kg/m^3, rates in 1/s.
 """
@@ -76,17 +81,13 @@ def nial_heat_capacity(mass_fraction_ni=0.3):
     return mixture_heat_capacity([mass_fraction_ni, 1.0 - mass_fraction_ni], [C_P_NI, C_P_AL])
 
 
-def _py(f):
-    """The plain-Python function behind an njit dispatcher (itself when JIT is off)."""
-    return getattr(f, "py_func", f)
-
-
 # ---------------------------------------------------------------- plastic heating
 
 
 @kernel
 def plastic_heating_increment(g_n, g_np1, eps_p_rate_np1, dt, rho, c_p):
-    """Temperature increment [K] of plastic dissipation over one step, paper Eq. 53.
+    """Temperature increment [K] of plastic dissipation over one step, paper Eq. 53
+    (with the density; the solver books the J2 step's own sigma dep instead).
 
     dT = (g_n + g_np1)/2 * eps_p_rate_np1 * dt / (rho c_p)
 
@@ -97,12 +98,6 @@ def plastic_heating_increment(g_n, g_np1, eps_p_rate_np1, dt, rho, c_p):
     reference density with Kirchhoff stress); c_p [J/(kg K)].
     """
     return 0.5 * (g_n + g_np1) * eps_p_rate_np1 * dt / (rho * c_p)
-
-
-def plastic_heating_increment_reference(g_n, g_np1, eps_p_rate_np1, dt, rho, c_p):
-    """Plain-Python twin of :func:`plastic_heating_increment`."""
-    work_per_volume = 0.5 * (float(g_n) + float(g_np1)) * float(eps_p_rate_np1) * float(dt)
-    return work_per_volume / (float(rho) * float(c_p))
 
 
 @kernel
@@ -133,7 +128,8 @@ def shock_heating_dTdv(v_s, T, v0, v_s0K, Q, q, c_v):
 
 @kernel
 def shock_heating_increment(v_s_np1, v_s_min, T_n, v0, v_s0K, Q, q, c_v):
-    """Shock temperature increment [K] of one step, paper Eqs. 54-55 (Eq. 13 corrected).
+    """Shock temperature increment [K] of one step, paper Eqs. 54-55 (Eq. 13 corrected);
+    the paper's booking, not the solver's (module docstring).
 
     delta T = dT/dv_s|_{n+1} (v_s,n+1 - v_s,min)   if v_s,n+1 < v_s,min, else 0,
 
@@ -146,23 +142,6 @@ def shock_heating_increment(v_s_np1, v_s_min, T_n, v0, v_s0K, Q, q, c_v):
     if v_s_np1 >= v_s_min:
         return 0.0
     return shock_heating_dTdv(v_s_np1, T_n, v0, v_s0K, Q, q, c_v) * (v_s_np1 - v_s_min)
-
-
-def shock_heating_dTdv_reference(v_s, T, v0, v_s0K, Q, q, c_v):
-    """Plain-Python twin of :func:`shock_heating_dTdv` (EOS functions run uncompiled)."""
-    gamma = _py(dugdale_macdonald_gamma)(v_s, v_s0K, q)
-    p = _py(porous_hugoniot_pressure)(v_s, v0, v_s0K, Q, q)
-    dpdv = _py(porous_hugoniot_dpdv)(v_s, v0, v_s0K, Q, q)
-    return -T * gamma / v_s + ((v0 - v_s) * dpdv + p) / (2.0 * c_v)
-
-
-def shock_heating_increment_reference(v_s_np1, v_s_min, T_n, v0, v_s0K, Q, q, c_v):
-    """Plain-Python twin of :func:`shock_heating_increment`."""
-    if not v_s_np1 < v_s_min:
-        return 0.0 if v_s_np1 >= v_s_min else math.nan
-    return shock_heating_dTdv_reference(v_s_np1, T_n, v0, v_s0K, Q, q, c_v) * (
-        v_s_np1 - v_s_min
-    )
 
 
 @kernel

@@ -52,17 +52,45 @@ def test_pressure_field_is_the_porosity_pressure_and_deviator_is_traceless():
     assert np.allclose(p_field, p_state, rtol=1e-9, atol=1e-3)
 
 
-def test_shock_heating_only_where_pores_collapse():
+def _viscous_work(sim, k, t_end):
+    """Step sim to t_end and integrate the work of body k's artificial viscous stress
+    (Eq. 42 as the bar applies it for beta_c = 0: P11^v = 4/3 eta dF11/dt / F11,
+    eta = C rho c h) by the bar's own trapezoid rule [J/m2]."""
+    s = sim.body_elements(k)
+    C, rho0, l0 = sim.bodies[k].viscosity, sim.bodies[k].rho0, sim.mesh.l0[s]
+    W, P_prev = 0.0, np.zeros(l0.size)
+    while sim.t < t_end * (1.0 - 1e-12):
+        F_prev, t_prev = sim.F11[s].copy(), sim.t
+        sim.advance_to(min(sim.t + sim.dt_next, t_end))  # one step (the last one cut)
+        dt = sim.t - t_prev
+        f = sim.F11[s]
+        eta = C * rho0 / f * sim.c_el[s] * l0 * f
+        P = 4.0 / 3.0 * eta * (f - F_prev) / dt / f
+        W += float(np.sum(0.5 * (P_prev + P) * (f - F_prev) * l0))
+        P_prev = P
+    return W
+
+
+def test_volumetric_heat_is_zero_below_the_crush_onset_and_the_work_above_it():
+    """Below the crush onset the low-pressure branch is elastic (loading = unloading line):
+    no volumetric heat. Above it the body's heat + stored energy + the work of the
+    artificial viscosity (the entropy production of a shock front sharper than the
+    loading path, not booked as heat) equals its internal work."""
     sim = _impact(v=20.0, t=2e-6)  # weak: stays below the crush onset
     alpha = sim.field(1, "alpha")
     assert np.all(alpha == pytest.approx(NIAL.alpha0, rel=1e-12))
-    assert np.all(sim.field(1, "shock_temperature_rise") == 0.0)
-    strong = _impact(v=300.0, t=3e-6)
+    assert np.max(np.abs(sim.field(1, "shock_temperature_rise"))) < 1e-12  # K
+    strong = _impact(v=300.0, t=0.0)
+    W_visc = _viscous_work(strong, 1, 3e-6)
     collapsed = strong.field(1, "alpha") < NIAL.alpha0 - 1e-3
     dT = strong.field(1, "shock_temperature_rise")
     assert collapsed.any() and (~collapsed).any()
-    assert np.mean(dT[collapsed]) > 1.0  # kelvin: pore collapse heats
-    assert np.all(dT[~collapsed] == 0.0)  # alpha never decreases: these never collapsed
+    assert np.max(np.abs(dT[~collapsed])) < 1e-9  # never collapsed: elastic
+    assert np.all(dT[collapsed] > 0.0)
+    e = strong.energies()
+    internal, stored, heat = e["specimen/internal"], e["specimen/stored"], e["specimen/heat"]
+    assert W_visc > 0.05 * internal  # a strong single shock: viscosity matters here
+    assert heat + stored + W_visc == pytest.approx(internal, rel=0.01)
 
 
 @pytest.mark.parametrize("rve,heating", [("ch", "all"), ("ch_full", "plastic"), ("dense", "off")])

@@ -1,4 +1,7 @@
-"""Shock heating (Eqs. 13, 54-59) and plastic heating (Eqs. 20, 53)."""
+"""The paper's heating formulas (Eqs. 13, 20, 53-59) against independent routes: the entropy
+balance T dS = de_H + p dv for Eq. 13, the closed-form work of a hardening law for Eq. 53.
+(What the solver books is tested in test_porosity_energy.py and
+test_solver_energy_balance.py.)"""
 
 import math
 
@@ -15,11 +18,8 @@ from macro.material.thermal import (
     mixture_heat_capacity,
     nial_heat_capacity,
     plastic_heating_increment,
-    plastic_heating_increment_reference,
     shock_heating_dTdv,
-    shock_heating_dTdv_reference,
     shock_heating_increment,
-    shock_heating_increment_reference,
 )
 
 V_S0 = 1.0 / 3412.0  # Table 1 solid density [m3/kg]
@@ -98,20 +98,6 @@ def test_no_shock_heating_without_new_compression_and_nan_is_not_hidden():
     assert shock_heating_increment(0.96 * V_S0, v_min, 400.0, V0, V_S0, Q, QEXP, C_V) == 0.0
     assert shock_heating_increment(0.94 * V_S0, v_min, 400.0, V0, V_S0, Q, QEXP, C_V) > 0.0
     assert math.isnan(shock_heating_increment(math.nan, v_min, 400.0, V0, V_S0, Q, QEXP, C_V))
-    assert math.isnan(shock_heating_increment_reference(math.nan, v_min, 400.0, V0, V_S0, Q,
-                                                        QEXP, C_V))
-
-
-def test_shock_reference_twin_agrees():
-    rng = np.random.default_rng(1)
-    for v, T in zip(V_S0 * rng.uniform(0.85, 1.0, 10), rng.uniform(293, 900, 10), strict=True):
-        a = shock_heating_dTdv(v, T, V0, V_S0, Q, QEXP, C_V)
-        b = shock_heating_dTdv_reference(v, T, V0, V_S0, Q, QEXP, C_V)
-        assert a == pytest.approx(b, rel=1e-12, abs=1e-9)
-        vm = v * 1.001
-        a = shock_heating_increment(v, vm, T, V0, V_S0, Q, QEXP, C_V)
-        b = shock_heating_increment_reference(v, vm, T, V0, V_S0, Q, QEXP, C_V)
-        assert a == pytest.approx(b, rel=1e-12, abs=1e-12)
 
 
 def _plastic_sum(n, t_end, rate, sigma0, eps0, n_hard, rho, c_p):
@@ -120,10 +106,7 @@ def _plastic_sum(n, t_end, rate, sigma0, eps0, n_hard, rho, c_p):
     for k in range(n):
         g_n = sigma0 * (rate * k * dt / eps0 + 1.0) ** (1.0 / n_hard)
         g_np1 = sigma0 * (rate * (k + 1) * dt / eps0 + 1.0) ** (1.0 / n_hard)
-        dT = plastic_heating_increment(g_n, g_np1, rate, dt, rho, c_p)
-        assert dT == pytest.approx(
-            plastic_heating_increment_reference(g_n, g_np1, rate, dt, rho, c_p), rel=1e-14)
-        T += dT
+        T += plastic_heating_increment(g_n, g_np1, rate, dt, rho, c_p)
     return T
 
 
