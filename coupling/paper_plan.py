@@ -35,7 +35,8 @@ class PaperConfig:
     [m/s]: Fig. 20 (the paper studies sigma_0 at 52 m/s; 130 m/s is a second panel);
     betas: Figs. 35-36 at 130 m/s; beta_relaxed: Figs. 37-41; elements (projectile,
     plunger, specimen): None = the packaged scene's meshes; t_end [s]: None = the scene's
-    150 us.
+    150 us; low_pressure: the specimen's low-pressure kinematics (scene key
+    ``low_pressure``, "paper" or "pores"; docs/model/porosity.md).
     """
 
     velocities: tuple = PAPER_VELOCITIES
@@ -50,6 +51,7 @@ class PaperConfig:
     t_end: float | None = None
     output_interval: float | None = None
     name: str = "full"
+    low_pressure: str = "paper"
 
     def nearest(self, v) -> float:
         """The run velocity closest to ``v`` (the quick plan lacks some of the paper's)."""
@@ -76,6 +78,8 @@ def base_scene(cfg: PaperConfig) -> Scene:
         changes["t_end"] = float(cfg.t_end)
     if cfg.output_interval is not None:
         changes["output_interval"] = float(cfg.output_interval)
+    if cfg.low_pressure != "paper":
+        changes["low_pressure"] = cfg.low_pressure
     return scene.edit(changes)
 
 

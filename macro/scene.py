@@ -26,7 +26,9 @@ Porous bodies also take ``rve`` ("ch" Carroll-Holt, "ch_full", "dense", or anyth
 caller-supplied resolver understands, e.g. a law file; or a non-empty table of scalars,
 handed to the resolver as a dict, e.g. a packing recipe for ``coupling.resolve``, written
 ``[body.rve]`` after the body's ``[[body]]`` line or inline ``rve = {lattice = "bcc"}``),
-``beta_c``, ``heating`` ("off" | "plastic" | "shock" | "all"), ``porosity_solver``
+``beta_c``, ``heating`` ("off" | "plastic" | "shock" | "all"), ``low_pressure`` ("paper",
+the default, or "pores": the kinematics of the low-pressure branch of Algorithm 1,
+docs/model/porosity.md), ``porosity_solver``
 ("table", the default: PCHIP tables of the loading branch; or "solve": a bracketed solve
 of Algorithm 1 per update), ``n_table`` (knots of those tables, only with
 ``porosity_solver = "table"``) and ``fixed_end`` ("none" | "front" | "back"). Any other
@@ -55,7 +57,13 @@ import tomli_w
 from macro.bar.bodies import DEFAULT_VISCOSITY, FIXED_ENDS
 from macro.bar.solver import DEFAULT_AREA_M2, DEFAULT_DT_SAFETY
 from macro.material.library import PorousMaterial, get_material
-from macro.material.porosity.params import MODES, N_TABLE_DEFAULT, N_TABLE_MAX, N_TABLE_MIN
+from macro.material.porosity.params import (
+    LOW_PRESSURE,
+    MODES,
+    N_TABLE_DEFAULT,
+    N_TABLE_MAX,
+    N_TABLE_MIN,
+)
 from macro.material.porous import HEATING_FLAGS
 
 K1_DEFAULT = 1e16
@@ -65,14 +73,15 @@ K2_DEFAULT = 1e14
 
 RUN_KEYS = ("t_end", "output_interval", "dt_safety", "dt", "area")
 BODY_KEYS = ("name", "length", "elements", "velocity", "material", "rve", "beta_c",
-             "viscosity", "heating", "porosity_solver", "n_table", "fixed_end", "record")
-POROUS_KEYS = ("rve", "heating", "porosity_solver", "n_table")
+             "viscosity", "heating", "low_pressure", "porosity_solver", "n_table", "fixed_end",
+             "record")
+POROUS_KEYS = ("rve", "heating", "low_pressure", "porosity_solver", "n_table")
 CONTACT_KEYS = ("between", "stiffness")
 HEATING = tuple(HEATING_FLAGS)
 POROSITY_SOLVER_DEFAULT = "table"
 
 EDIT_KEYS = ("velocity", "law", "rve", "beta_c", "sigma_0", "elements", "heating",
-             "porosity_solver", "mesh", "stiffness", "t_end", "output_interval", "dt_safety",
+             "low_pressure", "porosity_solver", "mesh", "stiffness", "t_end", "output_interval", "dt_safety",
              "dt", "area")
 """Keys of :func:`edit_scene` besides ``run.<key>``, ``body.<name>.<key>`` and
 ``contact.<a>__<b>.stiffness``."""
@@ -181,8 +190,8 @@ class RunSpec:
 class BodySpec:
     """One ``[[body]]``: the scene keys (SI units) and the material's field overrides.
 
-    Porous-only keys (``rve``, ``heating``, ``porosity_solver``, ``n_table``) are None for
-    other materials. ``material_obj`` is the library material with the overrides applied
+    Porous-only keys (``rve``, ``heating``, ``low_pressure``, ``porosity_solver``,
+    ``n_table``) are None for other materials. ``material_obj`` is the library material with the overrides applied
     (validated on construction); ``rve`` is a str or a dict (a recipe table).
     """
 
@@ -198,6 +207,7 @@ class BodySpec:
     overrides: dict = field(default_factory=dict)
     rve: str | dict | None = None
     heating: str | None = None
+    low_pressure: str | None = None
     porosity_solver: str | None = None
     n_table: int | None = None
     material_obj: object = field(default=None, compare=False, repr=False)
@@ -239,6 +249,8 @@ class BodySpec:
         if porous:
             kw["rve"] = _check_rve(where, b.get("rve", "ch"))
             kw["heating"] = _choice(where, "heating", b.get("heating", "off"), HEATING)
+            kw["low_pressure"] = _choice(where, "low_pressure", b.get("low_pressure", "paper"),
+                                         LOW_PRESSURE)
             kw["porosity_solver"] = _choice(where, "porosity_solver",
                                             b.get("porosity_solver", POROSITY_SOLVER_DEFAULT),
                                             MODES)
@@ -274,6 +286,8 @@ class BodySpec:
         d["viscosity"] = self.viscosity
         if self.porous:
             d["heating"] = self.heating
+            if self.low_pressure != "paper":
+                d["low_pressure"] = self.low_pressure  # the default is left out (same hash)
             d["porosity_solver"] = self.porosity_solver
             if self.n_table is not None and self.n_table != N_TABLE_DEFAULT:
                 d["n_table"] = self.n_table  # the default is left out: it hashes alike
@@ -450,7 +464,7 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
 
     Keys (values in SI units; None removes a key, i.e. restores its default):
     ``velocity`` of the first body; ``law`` (or ``rve``), ``beta_c``, ``sigma_0``,
-    ``elements``, ``heating``, ``porosity_solver`` of every porous body; ``mesh`` a factor
+    ``elements``, ``heating``, ``low_pressure``, ``porosity_solver`` of every porous body; ``mesh`` a factor
     on every body's element count (rounded, >= 1; applied first, so that ``elements``
     wins for porous bodies); ``stiffness`` of every contact; ``t_end``,
     ``output_interval``, ``dt_safety``, ``dt``, ``area`` and ``run.<key>`` of ``[run]``
@@ -486,7 +500,7 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
         if key == "velocity":
             put(bodies[0], "velocity", value)
         elif key in ("law", "rve", "beta_c", "sigma_0", "elements", "heating",
-                     "porosity_solver"):
+                     "low_pressure", "porosity_solver"):
             for b in need_porous(key):
                 put(b, "rve" if key == "law" else key, value)
                 if key == "porosity_solver" and value != "table":
@@ -555,7 +569,8 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
             kind, params, info = resolve_law(b.rve, b.material_obj, law_resolver)
             kw.update(law=(kind, params), heating=b.heating,
                       solver=PorositySolver(b.porosity_solver,
-                                            n_table=b.n_table or N_TABLE_DEFAULT))
+                                            n_table=b.n_table or N_TABLE_DEFAULT,
+                                            low_pressure=b.low_pressure))
             laws[b.name] = info
         built.append(material_body(b.name, x, b.length, b.elements, b.material_obj, **kw))
         x += b.length

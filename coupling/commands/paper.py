@@ -26,6 +26,7 @@ sigma_0/beta_c variants, one process; for tests and a first look.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import time
@@ -46,6 +47,7 @@ from coupling.resolve import BCC_RECIPE, derive_cached, make_resolver, normalise
 from coupling.runs import cached_path, is_complete
 from macro.material.crush.carroll_holt import carroll_holt_p_crit
 from macro.material.library import get_material
+from macro.material.porosity.params import LOW_PRESSURE
 from macro.results import read_results
 from micro.closed_form import lattice_pressure_closed_form
 from micro.compress import CompressionCurve
@@ -60,6 +62,11 @@ def add_arguments(parser):
                         help="impact runs in parallel worker processes [2; --quick: 1]")
     parser.add_argument("--no-lammps", action="store_true",
                         help="skip the LAMMPS cross-check of the BCC law")
+    parser.add_argument("--low-pressure", choices=LOW_PRESSURE, default="paper",
+                        dest="low_pressure",
+                        help="the specimen's kinematics below p* (Eq. 30): 'paper' (alpha "
+                             "= alpha(p), the solid takes the strain) or 'pores' (the "
+                             "matrix on Eq. 12, the pores take it) [paper]")
 
 
 def _say(msg):
@@ -170,6 +177,8 @@ def outcome_rows(paths: dict) -> list:
 
 def run(args) -> int:
     cfg = QUICK if args.quick else FULL
+    if getattr(args, "low_pressure", "paper") != "paper":
+        cfg = dataclasses.replace(cfg, low_pressure=args.low_pressure)
     if args.workers is None:
         args.workers = 1 if args.quick else 2
     if args.workers < 1:
@@ -230,6 +239,7 @@ def run(args) -> int:
                                     "sigma0s_Pa": cfg.sigma0s,
                                     "sigma0_velocities": cfg.sigma0_velocities,
                                     "fig31_extra": cfg.fig31_extra, "betas": cfg.betas,
+                                    "low_pressure": cfg.low_pressure,
                                     "elements": cfg.elements or (320, 63, 200),
                                     "workers": args.workers, "runs": len(plan),
                                     "runs_cached_at_start": n_cached},

@@ -57,6 +57,21 @@ def test_paper_plan_scenes_are_distinct_runs():
         assert sc.body("specimen").material_obj.sigma_0 == k.sigma_0
 
 
+def test_paper_plan_low_pressure_option_reaches_every_specimen_and_changes_the_hash():
+    import dataclasses
+
+    from coupling.paper_plan import QUICK, run_plan
+    from coupling.runs import config_hash
+
+    base = run_plan(QUICK, {"ch": "ch"})
+    pores = run_plan(dataclasses.replace(QUICK, low_pressure="pores"), {"ch": "ch"})
+    assert base.keys() == pores.keys()
+    for k in base:
+        assert base[k].body("specimen").low_pressure == "paper"
+        assert pores[k].body("specimen").low_pressure == "pores"
+        assert config_hash(base[k].text, None) != config_hash(pores[k].text, None)
+
+
 def test_paper_figures_end_to_end_and_cached(tmp_path, monkeypatch):
     """figures.py --quick on 25 us runs: every CH figure drawn, energy conserved at the
     start of Fig. 19; then all runs are cached."""

@@ -190,3 +190,23 @@ def test_duplicate_contact_is_refused():
     text = SMALL + '[[contact]]\nbetween = ["striker", "target"]\n' * 2
     with pytest.raises(ValueError, match="declared twice"):
         parse_scene(text)
+
+
+def test_low_pressure_key_reaches_algorithm1_and_keeps_the_default_hash():
+    from macro.material.porosity.algorithm1 import EP_LOWP, LOWP_PAPER, LOWP_PORES
+    from macro.material.porous import SP_EOS_OFF
+
+    base = paper_scene()
+    assert base.body("specimen").low_pressure == "paper"
+    assert "low_pressure" not in base.text  # the default is left out: same run hashes
+    pores = base.edit(low_pressure="pores")
+    assert pores.body("specimen").low_pressure == "pores"
+    assert parse_scene(pores.text) == pores
+    for scene, code in ((base, LOWP_PAPER), (pores, LOWP_PORES)):
+        sim, _ = build_simulation(scene.edit(mesh=0.1))
+        prm = sim.bodies[2].params
+        assert prm[int(prm[SP_EOS_OFF]) + EP_LOWP] == code
+    with pytest.raises(ValueError, match="low_pressure"):
+        base.edit({"body.specimen.low_pressure": "cold"})
+    with pytest.raises(ValueError, match="porous"):
+        base.edit({"body.plunger.low_pressure": "pores"})

@@ -18,9 +18,11 @@ def _balance(sim):
 
 
 @pytest.mark.jit
-@pytest.mark.parametrize("velocity", [52.0, 130.0])
-def test_heat_is_internal_minus_stored_energy_within_2_percent(velocity):
-    sim, _ = build_simulation(paper_scene(COARSE, velocity=velocity))
+@pytest.mark.parametrize(("velocity", "low_pressure"),
+                         [(52.0, "paper"), (130.0, "paper"), (52.0, "pores")])
+def test_heat_is_internal_minus_stored_energy_within_2_percent(velocity, low_pressure):
+    scene = paper_scene(COARSE, velocity=velocity).edit(low_pressure=low_pressure)
+    sim, _ = build_simulation(scene)
     residuals = []
     for t in np.arange(25.0, 151.0, 25.0) * 1e-6:
         sim.advance_to(t)

@@ -17,7 +17,9 @@ Branches (derivations in docs/model/porosity.md):
   f(v_s) = alpha(p(v_s)) v_s - J v0 = 0, p(v_s) the porous Hugoniot (Eq. 12), alpha the
   crush curve; f is strictly increasing (f' >= alpha >= 1), so a bracketed
   Illinois/bisection iteration is safe. For J >= J* the low-pressure fix (Eq. 30)
-  gives p directly: p = p* (1 - J)/(1 - J*), alpha = alpha(p), v_s = J v0/alpha.
+  gives p directly: p = p* (1 - J)/(1 - J*), and either (``LOWP_PAPER``, the paper)
+  alpha = alpha(p), v_s = J v0/alpha, or (``LOWP_PORES``) v_s on the matrix's own curve
+  p_H(v_s) = p and alpha = J v0/v_s (docs/model/porosity.md, "The low-pressure branch").
   Stores p_un = p, J_un = alpha/alpha0, J_p = J, v_s,min = v_s.
 * unloading/reloading, J_p <= J <= J_un: the straight line of Eq. 50, alpha constant,
   v_s = J v0/alpha.
@@ -71,12 +73,21 @@ EP_MAXIT = 12  # iteration cap of the loading solve
 EP_MODE = 13  # MODE_SOLVE or MODE_TABLE
 EP_NTAB = 14  # number of table knots n (0 without a table)
 EP_JTAB_LO = 15  # lowest tabulated J (full compaction, alpha = 1 + tol) [-]
-EP_HEADER = 16
+EP_LOWP = 16  # kinematics of the low-pressure branch J >= J*: LOWP_PAPER or LOWP_PORES
+EP_VSSTAR = 17  # v_s* = the Eq. 12 solid volume at p* (alpha* v_s* = J* v0) [m3/kg]
+EP_HEADER = 18
 """Header length; a table follows: J knots (n), p cubic coefficients (4 (n-1)),
 alpha cubic coefficients (4 (n-1)), scipy PPoly order (c[0] multiplies dx^3)."""
 
 MODE_SOLVE = 0
 MODE_TABLE = 1
+
+LOWP_PAPER = 0
+"""Low-pressure branch as the paper: alpha = alpha(p) of the crush curve, the solid takes
+the rest (v_s = J v0/alpha: up to 12 % "solid" compression below p_crit)."""
+LOWP_PORES = 1
+"""Low-pressure branch with the matrix on its own curve: v_s from p_H(v_s) = p (Eq. 12,
+the solid's curve of Algorithm 1), the pores take the rest (alpha = J v0/v_s)."""
 
 # ---------------------------------------------------------------- state row layout
 ST_ALPHA = 0  # distension alpha [-]
@@ -203,6 +214,39 @@ def _residual(ep, kind, law, ch, J, v):
 
 
 @hot
+def matrix_volume(ep, p):
+    """(v_s, iterations, status): the solid volume on the matrix's own curve at pressure
+    0 <= p <= p*, p_H(v_s) = p (Eq. 12) on [v_s*, v_s0] (p_H decreases from p* to 0
+    there). Newton steps from the chord guess, kept in the bracket (bisection when a
+    step leaves it); stops at |dv| <= rtol v_s."""
+    a = ep[EP_VSSTAR]
+    b = ep[EP_VS0]
+    if p <= 0.0:
+        return b, 0, STATUS_OK
+    if p >= ep[EP_PSTAR]:
+        return a, 0, STATUS_OK
+    x = b - (b - a) * p / ep[EP_PSTAR]
+    tol = ep[EP_RTOL] * b
+    maxit = int(ep[EP_MAXIT])
+    for it in range(1, maxit + 1):
+        f = _hugoniot_p(ep, x) - p
+        if not math.isfinite(f):
+            return np.nan, it, STATUS_NONFINITE
+        if f > 0.0:
+            a = x
+        else:
+            b = x
+        d = _hugoniot_dpdv(ep, x)
+        xn = x - f / d
+        if not (a < xn < b):
+            xn = 0.5 * (a + b)
+        if abs(xn - x) <= tol or b - a <= tol:
+            return xn, it, STATUS_OK
+        x = xn
+    return np.nan, maxit, STATUS_NO_CONVERGENCE
+
+
+@hot
 def loading_solve(ep, kind, law, J, vs_lo, vs_hi):
     """Loading curve at J by a bracketed Illinois iteration (bisection fallback).
 
@@ -222,6 +266,9 @@ def loading_solve(ep, kind, law, J, vs_lo, vs_hi):
               ch_simple_critical_pressure(law[CH_Y], law[CH_ALPHA0]))
     if ep[EP_JSTAR] < 1.0 and J >= ep[EP_JSTAR]:
         p = ep[EP_PSTAR] * (1.0 - J) / (1.0 - ep[EP_JSTAR])
+        if ep[EP_LOWP] == LOWP_PORES:
+            v_s, it, status = matrix_volume(ep, p)
+            return p, Jv0 / v_s, v_s, it, status
         alpha = _crush_alpha_fast(kind, law, ch, p)
         return p, alpha, Jv0 / alpha, 0, STATUS_OK
     if Jv0 <= vlim:

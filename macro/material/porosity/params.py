@@ -34,6 +34,7 @@ from macro.material.porosity.algorithm1 import (
     EP_JSTAR,
     EP_JTAB_LO,
     EP_KS,
+    EP_LOWP,
     EP_MAXIT,
     EP_MODE,
     EP_NTAB,
@@ -45,6 +46,9 @@ from macro.material.porosity.algorithm1 import (
     EP_V0,
     EP_VS0,
     EP_VSLIM,
+    EP_VSSTAR,
+    LOWP_PAPER,
+    LOWP_PORES,
     MODE_SOLVE,
     MODE_TABLE,
     ST_ALPHA,
@@ -83,16 +87,21 @@ N_TABLE_MAX = 65536
 docs/tradeoffs.md; past 65536 knots it only costs time and memory: each knot adds 9
 floats to the body's params)."""
 MODES = ("solve", "table")
+LOW_PRESSURE = ("paper", "pores")
+"""Kinematics of the low-pressure branch (J >= J*, Eq. 30): "paper" (alpha = alpha(p),
+the solid takes the rest of the strain) or "pores" (the matrix on its own curve Eq. 12,
+the pores take the rest); docs/model/porosity.md."""
 
 
 @dataclass(frozen=True)
 class PorositySolver:
-    """How Algorithm 1 finds the loading branch (validated on construction).
+    """How Algorithm 1 finds (and shapes) the loading branch (validated on construction).
 
     mode: "solve" (a bracketed Illinois iteration per update) or "table" (PCHIP tables of
     p(J) and alpha(J) with ``n_table`` knots, built once); rtol: relative tolerance of the
     solve on v_s; maxit: its iteration cap; dense_tol: alpha <= 1 + dense_tol counts as
-    fully dense.
+    fully dense; low_pressure: the kinematics of the low-pressure branch (Eq. 30),
+    "paper" or "pores" (:data:`LOW_PRESSURE`).
     """
 
     mode: str = "solve"
@@ -100,6 +109,7 @@ class PorositySolver:
     rtol: float = 1e-12
     maxit: int = 100
     dense_tol: float = 1e-9
+    low_pressure: str = "paper"
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -118,6 +128,9 @@ class PorositySolver:
         if not (math.isfinite(self.dense_tol) and 0.0 < self.dense_tol < 1e-3):
             raise ValueError(f"dense_tol = {self.dense_tol} is out of range; allowed "
                              "(0, 1e-3)")
+        if self.low_pressure not in LOW_PRESSURE:
+            raise ValueError(f"low_pressure = {self.low_pressure!r} is out of range; allowed "
+                             "'paper' or 'pores'")
 
 
 def porous_eos_params(rho_s0, alpha0, Q, q, kind, law_params, nu_s, K_s=None, fix=True,
@@ -188,6 +201,12 @@ def porous_eos_params(rho_s0, alpha0, Q, q, kind, law_params, nu_s, K_s=None, fi
     head[EP_RTOL] = solver.rtol
     head[EP_MAXIT] = solver.maxit
     head[EP_MODE] = MODE_SOLVE
+    head[EP_LOWP] = LOWP_PORES if solver.low_pressure == "pores" else LOWP_PAPER
+    head[EP_VSSTAR] = v_s0
+    if J_star < 1.0:  # the Eq. 12 solid volume at p* (alpha* v_s* = J* v0)
+        head[EP_VSSTAR] = brentq(
+            lambda v: porous_hugoniot_pressure(v, alpha0 * v_s0, v_s0, Q, q) - p_star,
+            head[EP_VSLIM] * (1.0 + 1e-9), v_s0, xtol=1e-16 * v_s0, rtol=1e-15)
     if solver.mode == "solve":
         return np.ascontiguousarray(head)
     return _with_table(head, kind, law, int(solver.n_table))
@@ -223,6 +242,8 @@ def dense_eos_params(rho_s0, Q, q, nu_s, K_s=None):
     head[EP_RTOL] = 1e-12
     head[EP_MAXIT] = 100
     head[EP_MODE] = MODE_SOLVE
+    head[EP_LOWP] = LOWP_PAPER
+    head[EP_VSSTAR] = v_s0
     return np.ascontiguousarray(head)
 
 

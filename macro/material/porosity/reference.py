@@ -26,6 +26,7 @@ from macro.material.porosity.algorithm1 import (
     EP_DENSE_TOL,
     EP_JSTAR,
     EP_KS,
+    EP_LOWP,
     EP_NUS,
     EP_PSTAR,
     EP_Q,
@@ -33,6 +34,8 @@ from macro.material.porosity.algorithm1 import (
     EP_V0,
     EP_VS0,
     EP_VSLIM,
+    EP_VSSTAR,
+    LOWP_PORES,
     ST_ALPHA,
     ST_BRANCH,
     ST_DENSE,
@@ -65,6 +68,13 @@ def _reference_loading(ep, kind, law, J):
     args = (v0, ep[EP_VS0], ep[EP_Q], ep[EP_QEXP])
     if ep[EP_JSTAR] < 1.0 and J >= ep[EP_JSTAR]:
         p = ep[EP_PSTAR] * (1.0 - J) / (1.0 - ep[EP_JSTAR])
+        if ep[EP_LOWP] == LOWP_PORES:  # the matrix on Eq. 12, the pores take the rest
+            if p <= 0.0:
+                return p, Jv0 / ep[EP_VS0], ep[EP_VS0]
+            v = brentq(lambda x: float(porous_hugoniot_pressure_np(x, *args)) - p,
+                       ep[EP_VSSTAR] * (1.0 - 1e-12), ep[EP_VS0], xtol=1e-16 * Jv0,
+                       rtol=1e-15, maxiter=200)
+            return p, Jv0 / v, v
         alpha = crush_alpha(kind, law, p)
         return p, alpha, Jv0 / alpha
     vlim = ep[EP_VSLIM] * (1.0 + 1e-12)
