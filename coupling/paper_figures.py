@@ -44,7 +44,6 @@ def figures(cfg: PaperConfig, runs: dict, out: Path) -> dict:
     n["19"] = plots.fig_19(ch[cfg.nearest(52)], fd / "fig_19.png")
     v20 = cfg.nearest(cfg.sigma0_velocities[0])
     n["20"] = plots.fig_20(sigma_runs(v20), fd / "fig_20.png")
-    n["20"]["velocity_m_s"] = v20
     for v in cfg.sigma0_velocities[1:]:
         n[f"20_{cfg.nearest(v):g}"] = plots.fig_20(sigma_runs(cfg.nearest(v)),
                                                    fd / f"fig_20_{cfg.nearest(v):g}.png")

@@ -246,11 +246,18 @@ def _interface_plot(results, path, title, label):
 
 
 def fig_20(results_by_sigma0, path) -> dict:
-    """Fig. 20: interface displacement vs time at 130 m/s for several sigma_0 [Pa]."""
+    """Fig. 20: interface displacement vs time for several sigma_0 [Pa] at one impact
+    velocity (the paper's text: 52 m/s, where sigma_0 = 90 MPa was calibrated; its
+    caption: 130 m/s)."""
     res = _group(results_by_sigma0, "fig_20")
+    vs = {_v0(r) for r in res.values()}
+    if len(vs) != 1:
+        raise ValueError(f"fig_20: the runs have impact velocities {sorted(vs)}; one expected")
+    v = vs.pop()
     m = _interface_plot(res, path, "paper Fig. 20: effect of sigma_0 on the plunger "
-                        "displacement, v_p = 130 m/s", lambda s: f"sigma_0 = {s / 1e6:g} MPa")
-    return {"max_interface_mm": m}
+                        f"displacement, v_p = {v:g} m/s",
+                        lambda s: f"sigma_0 = {s / 1e6:g} MPa")
+    return {"max_interface_mm": m, "velocity_m_s": v}
 
 
 def fig_21(results_by_velocity, path, figure="21", beta_c=None) -> dict:

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from coupling import verdicts as V
+
 
 def _f(x, fmt=".3g", none="n/a"):
     return none if x is None else format(x, fmt)
@@ -39,6 +41,10 @@ def _combine(*flags: bool) -> str:
     return "yes" if all(flags) else ("no" if not any(flags) else "partly")
 
 
+def _say(v: V.Verdict) -> str:
+    return f"{v.word}: {v.text}."
+
+
 def _entries(n: dict) -> list[dict]:
     """One dict per figure: id, title, images, paper, ours, verdict."""
     F = n["figures"]
@@ -58,18 +64,17 @@ def _entries(n: dict) -> list[dict]:
              f"U_s* = {_f(fx.get('U_s_star'), '.0f')} m/s and U_s >= "
              f"{_f(hug['us_min_fix_m_s'], '.0f')} m/s (Ni/Al 30/70 at 70 % TMD; the paper's "
              "Figs. 5-6 show Al-2024 data, which we do not have).",
-        verdict=_yes(bool(fx.get("active"))
-                     and hug["us_first_nofix_m_s"] > 1.5 * hug["us_min_nofix_m_s"]
-                     and hug["us_first_fix_m_s"] <= 1.01 * hug["us_min_fix_m_s"])
-        + f": without the fix U_s falls from {_f(hug['us_first_nofix_m_s'], '.0f')} m/s as u_p "
-          f"grows (the anomaly); with it U_s starts at {_f(hug['us_first_fix_m_s'], '.0f')} "
-          "m/s = U_s* (bounded)."))
+        verdict=_say(V.fig_5_6(fx.get("active"), hug["us_first_nofix_m_s"],
+                               hug["us_min_nofix_m_s"], hug["us_first_fix_m_s"],
+                               hug["us_min_fix_m_s"]))))
     out.append(dict(
         id="17", title="alpha(p) of the Carroll-Holt law (Eq. 26)",
         images=["figures/hugoniot/alpha_p.png"],
         paper="alpha stays at alpha0 until p_crit, then decreases towards 1 (Fig. 17).",
         ours=f"p_crit = {hug['p_crit_MPa']:.1f} MPa (Eq. 27), alpha1 = {hug['alpha1']:.5f}, "
-             f"alpha2 = {hug['alpha2']:.5f}.", verdict="reproduced (closed form)."))
+             f"alpha2 = {hug['alpha2']:.5f}.",
+        verdict=_say(V.fig_17(hug["alpha_p"]["p_Pa"], hug["alpha_p"]["alpha"],
+                              hug["p_crit_MPa"] * 1e6, hug["alpha0"]))))
 
     f18 = F["18"]
     out.append(dict(
@@ -87,18 +92,21 @@ def _entries(n: dict) -> list[dict]:
         ours=f"total energy / E0 from {f19['total_start']:.4f} to {f19['total_end']:.4f} "
              f"(max deviation {f19['total_max_dev']:.2e}); momentum / P0 at the end "
              f"{f19['momentum_end']:.3f}.",
-        verdict=_yes(f19["total_max_dev"] < 0.05) + " for energy (within 5 %); momentum "
-        + ("decays" if f19["momentum_end"] < 0.9 else "does not decay much") + "."))
-    f20 = _by_key(F["20"]["max_interface_mm"])
-    out.append(dict(
-        id="20", title="effect of sigma_0 on the plunger displacement (130 m/s)",
-        images=["figures/fig_20.png"],
-        paper="Higher sigma_0 gives a softer response and smaller plunger stoppage positions; "
-              "sigma_0 = 90 MPa matches the 52 m/s test.",
-        ours="max interface displacement: " + ", ".join(f"sigma_0 = {k / 1e6:g} MPa: {v:.3f} mm"
-                                                        for k, v in f20) + ".",
-        verdict=_yes(_monotone([v for _, v in f20], increasing=False))
-        + ": the stoppage position decreases with sigma_0." if len(f20) > 1 else "one case only."))
+        verdict=_say(V.fig_19(f19["total_max_dev"], f19["momentum_end"]))))
+    for key in sorted((k for k in F if k == "20" or k.startswith("20_")), key=len):
+        f20 = F[key]
+        v20 = f20["velocity_m_s"]
+        d20 = dict(_by_key(f20["max_interface_mm"]))
+        out.append(dict(
+            id=key.replace("_", " at "),
+            title=f"effect of sigma_0 on the plunger displacement ({v20:g} m/s)",
+            images=[f"figures/fig_{key}.png"],
+            paper="Higher sigma_0 gives a softer response and smaller plunger stoppage "
+                  "positions; sigma_0 = 90 MPa matches the 52 m/s test (the text studies "
+                  "52 m/s, the caption says 130 m/s).",
+            ours="max interface displacement: " + ", ".join(
+                f"sigma_0 = {k / 1e6:g} MPa: {d:.3f} mm" for k, d in d20.items()) + ".",
+            verdict=_say(V.fig_20(d20, v20))))
     out.append(dict(
         id="21", title="interface displacement at 52, 101, 130 m/s (CH)",
         images=["figures/fig_21.png"],
@@ -124,9 +132,7 @@ def _entries(n: dict) -> list[dict]:
         ours=f"precursor {_f(pr, '.2f')} km/s, compaction wave {_f(cp, '.2f')} km/s (lab frame; "
              f"material frame {_f(f24.get('precursor_material_speed_km_s'), '.2f')} / "
              f"{_f(f24.get('compaction_material_speed_km_s'), '.2f')} km/s).",
-        verdict=(f"partly: two waves, {pr:.2f} / {cp:.2f} km/s vs the paper's 3.46 / 1.06 "
-                 f"km/s ({100 * (pr / 3.46 - 1):+.0f} % / {100 * (cp / 1.06 - 1):+.0f} %)."
-                 if pr and cp else "no: a front was not found.")))
+        verdict=_say(V.fig_24(pr, cp))))
     fc = F["26"]["full_compaction_us"]
     v130 = max(float(k) for k in fc)
     t130 = fc[[k for k in fc if float(k) == v130][0]]
@@ -140,10 +146,7 @@ def _entries(n: dict) -> list[dict]:
              + f"; every element dense (porosity < 1e-3) at t = {_f(t130, '.1f')} us after impact "
                f"(t - t_c = {_f(None if t130 is None else t130 - tc, '.1f')} us; contact at "
                f"t_c = {tc:.1f} us).",
-        verdict=("yes" if t130 is not None and t130 - tc <= 100 else "no")
-        + f": fully dense at {v130:g} m/s after "
-        + ("never (within the run)" if t130 is None else f"{t130 - tc:.0f} us of contact")
-        + " (paper: 90 us)."))
+        verdict=_say(V.fig_25(None if t130 is None else t130 - tc, v130))))
     f26 = F["26"]
     out.append(dict(
         id="26", title="bulk porosity and compression at 52, 101, 130 m/s (CH)",
@@ -151,8 +154,7 @@ def _entries(n: dict) -> list[dict]:
         paper="Higher impact velocities give higher pressures and more consolidation.",
         ours="final bulk porosity " + _series(f26["final_bulk_porosity"], "", ".3f")
              + "; max y_N " + _series(f26["max_y_N_mm"], " mm", ".2f") + " (m/s).",
-        verdict=_yes(_monotone([v for _, v in _by_key(f26["final_bulk_porosity"])],
-                               increasing=False)) + ": porosity falls with velocity."))
+        verdict=_say(V.fig_26(dict(_by_key(f26["final_bulk_porosity"]))))))
     f27 = F["27"]
     out.append(dict(
         id="27", title="local porosity and pressure at material points (112 m/s)",
@@ -173,9 +175,7 @@ def _entries(n: dict) -> list[dict]:
         ours="<dT> = " + ", ".join(f"{v:g} m/s: {t:.0f} K ({100 * s:.0f} % plastic)"
                                    for v, t, s in zip(f31["velocity_m_s"], f31["dT_K"], share,
                                                       strict=True)) + ".",
-        verdict=_yes(share[0] > 0.5 and share[-1] < share[0])
-        + f": plastic share {100 * share[0]:.0f} % at {f31['velocity_m_s'][0]:g} m/s, "
-          f"{100 * share[-1]:.0f} % at {f31['velocity_m_s'][-1]:g} m/s."))
+        verdict=_say(V.fig_31(f31["velocity_m_s"], f31["dT_K"], f31["dT_plastic_K"]))))
 
     f32 = F["32"]
     ch32, bcc32 = _by_key(f32["CH"]), dict(_by_key(f32["BCC"]))
@@ -255,11 +255,7 @@ def _entries(n: dict) -> list[dict]:
         if fid == "39":
             ch0 = dict(_by_key(F["26"]["final_bulk_porosity"]))
             rel = dict(_by_key(f["final_bulk_porosity"]))
-            less = all(rel[v] >= ch0[v] for v in rel if v in ch0)
-            verdict = (_yes(less) + ": the relaxed specimen ends at least as porous as with "
-                       "beta_c = 0 at every velocity (" + ", ".join(
-                           f"{v:g} m/s: {rel[v]:.3f} vs {ch0[v]:.3f}" for v in rel if v in ch0)
-                       + ").")
+            verdict = _say(V.fig_39(rel, ch0))
         out.append(dict(id=fid, title=f"CH with beta_c = 0.375: {what}",
                         images=[f"figures/fig_{fid}.png"],
                         paper="With relaxed constraints the predictions approach the tests; "

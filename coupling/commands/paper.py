@@ -160,6 +160,8 @@ def hugoniot_stage(cfg, out: Path) -> dict:
             "us_first_nofix_m_s": float(nofix["U_s"][1]),
             "us_min_fix_m_s": float(np.min(fix["U_s"])),
             "us_first_fix_m_s": float(fix["U_s"][1]),
+            "alpha0": res["alpha0"], "alpha_p": {"p_Pa": res["alpha_p"]["p"],
+                                                 "alpha": res["alpha_p"]["ch_simple"]},
             "wall_s": time.perf_counter() - t0}
 
 
