@@ -130,3 +130,14 @@ def test_pores_branch_heats_by_the_closed_form_hysteresis_of_a_cycle_below_p_cri
                          - 0.5 * p_un * (J_un - J_p))
         assert heat == pytest.approx(expected, rel=1e-6)
         assert heat / nial.cp == pytest.approx(5.19, abs=0.01)  # K, 99 % of the 5.25 K of work
+
+
+def test_table_mode_tabulates_the_pores_branch_and_agrees_with_the_solve():
+    """In table mode the "pores" branch is read from the PCHIP table (no iteration, J*
+    a break of the table) and agrees with the bracketed Newton solve."""
+    Js = np.linspace(1.0, 0.72, 1500)[1:]
+    a, b = _path(_ep("pores", "solve"), Js), _path(_ep("pores", "table"), Js)
+    assert b[:, por.ST_ITER].max() == 0 and a[:, por.ST_ITER].max() > 0
+    assert np.abs(a[:, por.ST_ALPHA] - b[:, por.ST_ALPHA]).max() < 1e-8
+    assert np.all(np.abs(a[:, por.ST_P] - b[:, por.ST_P])
+                  <= 1e-6 * np.maximum(a[:, por.ST_P], 1e6))

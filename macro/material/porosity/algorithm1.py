@@ -359,13 +359,13 @@ def _table_eval(ep, J):
 def loading_point(ep, kind, law, J, vs_lo, vs_hi):
     """Loading curve at J: (p, alpha, v_s, K_load, iterations, status).
 
-    MODE_TABLE uses the PCHIP tables between J_lo and J*, Eq. 30 above J*, and the
-    dense Eq. 12 below J_lo; MODE_SOLVE uses :func:`loading_solve`. alpha <= 1 + tol is
+    MODE_TABLE uses the PCHIP tables between J_lo and J* (1 on the LOWP_PORES branch),
+    Eq. 30 above J*, and the dense Eq. 12 below J_lo; MODE_SOLVE uses :func:`loading_solve`. alpha <= 1 + tol is
     snapped to 1 (dense: v_s = J v0).
     """
     v0 = ep[EP_V0]
     it = 0
-    if ep[EP_MODE] == MODE_TABLE and J < ep[EP_JSTAR]:
+    if ep[EP_MODE] == MODE_TABLE and (J < ep[EP_JSTAR] or ep[EP_LOWP] == LOWP_PORES):
         n = int(ep[EP_NTAB])
         if J >= ep[EP_JTAB_LO]:
             if J > ep[EP_HEADER + n - 1]:

@@ -272,17 +272,21 @@ def loading_onset_J(eos_params, kind, law_params):
 
 
 def _with_table(head, kind, law, n):
-    """Append PCHIP tables of p(J), alpha(J) on [J_c, J_hi] (J_hi = J* or 1)."""
+    """Append PCHIP tables of p(J), alpha(J) on [J_c, J_hi] (J_hi = J* or 1; 1 for the
+    "pores" low-pressure branch, whose alpha(J) needs a solve: J* is then a break)."""
     ep = head.copy()
     J_lo = full_compaction_J(ep, kind, law)
-    J_hi = ep[EP_JSTAR] if ep[EP_JSTAR] < 1.0 else 1.0
-    if not J_lo < J_hi:
+    J_top = ep[EP_JSTAR] if ep[EP_JSTAR] < 1.0 else 1.0  # end of the Eq. 12 loading curve
+    pores = ep[EP_LOWP] == LOWP_PORES and J_top < 1.0
+    J_hi = 1.0 if pores else J_top
+    if not J_lo < J_top:
         raise ValueError(f"table range [{J_lo}, {J_hi}] is empty; use mode='solve'")
+    # kinks of p(J) split the table, one PCHIP per piece: the onset of crushing on the
+    # Eq. 12 curve, and J* when the "pores" branch is tabulated too
     J_on = loading_onset_J(ep, kind, law)
-    # the onset of crushing is a kink of p(J): split the table there, one PCHIP per side
-    pieces = [(J_lo, J_hi)]
-    if J_lo < J_on < J_hi:
-        pieces = [(J_lo, J_on), (J_on, J_hi)]
+    edges = [J_lo] + ([J_on] if J_lo < J_on < J_top else []) + ([J_top] if pores else [])
+    edges.append(J_hi)
+    pieces = list(zip(edges[:-1], edges[1:], strict=True))
     counts = [max(4, int(round((b - a) / (J_hi - J_lo) * (n - 1)))) for a, b in pieces]
     xs, cps, cas = [], [], []
     for (a, b), m in zip(pieces, counts, strict=True):
