@@ -67,8 +67,9 @@ FACTORS = (
            why="reference strain of the hardening law (Eq. 19); not in the paper, 1e-3 assumed"),
     Factor("eta_C", "body.specimen.viscosity", 0.05, 0.4,
            why="C of the artificial viscosity eta = C rho c h (Eq. 42); not in the paper, 0.1"),
-    Factor("K2", "contact.plunger__specimen.stiffness", 1e13, 1e15, log=True,
-           why="plunger-specimen penalty stiffness [N/m3]; not in the paper, 1e14"),
+    Factor("K2", "contact.plunger__specimen.stiffness", 10.0 ** 13.5, 1e15, log=True,
+           why="plunger-specimen penalty stiffness [N/m3]; not in the paper, 1e14 (1e13 lets "
+               "the overlap exceed an element at 130 m/s: the run stops)"),
     Factor("sigma_0", "sigma_0", 60e6, 120e6,
            why="yield stress, calibrated by the paper at 52 m/s (90 MPa): the yardstick"),
 )
