@@ -290,8 +290,8 @@ def _entries(n: dict) -> list[dict]:
     return out
 
 
-def report_text(numbers: dict, table=None) -> str:
-    """The Markdown text of the report."""
+def report_text(numbers: dict, table=None, sensitivity=None) -> str:
+    """The Markdown text of the report (``sensitivity``: a Morris study dict or None)."""
     cfg = numbers["config"]
     t = numbers["timings_s"]
     law = numbers["bcc_law"]
@@ -336,13 +336,33 @@ def report_text(numbers: dict, table=None) -> str:
         lines += [f"![Fig. {e['id']}]({img})" for img in e["images"]]
         lines += ["", f"- **Paper:** {e['paper']}", f"- **Ours:** {e['ours']}",
                   f"- **Reproduced:** {e['verdict']}", ""]
+    if sensitivity is not None:
+        lines += sensitivity_section(sensitivity)
     if table is not None:
         lines += ["## All runs", "", table.to_markdown()]
     return "\n".join(lines) + "\n"
 
 
+def sensitivity_section(study: dict) -> list[str]:
+    """Report lines of a Morris study (``coupling.sensitivity.run_study``'s dict)."""
+    from coupling.sensitivity import indices_table
+
+    f = ", ".join(f"{x['name']} ({x['low']:g} - {x['high']:g}{', log' if x['log'] else ''})"
+                  for x in study["factors"])
+    return ["## Weight of the unpublished inputs (Morris, docs/sensitivity.md)", "",
+            f"{study['runs']} runs, {study['trajectories']} trajectories, mesh factor "
+            f"{study['mesh']:g}; factors {f}. mu* is the change of each output over the "
+            "factor's whole range (+- 95 %; sigma in brackets).", "", indices_table(study), ""]
+
+
 def write_report(out_dir, numbers: dict, table=None) -> Path:
-    """Write ``out_dir/report.md``; returns its path."""
+    """Write ``out_dir/report.md``; returns its path. A Morris study in
+    ``out_dir/sensitivity.json`` (``examples/paper/sensitivity.py --out out_dir``) is
+    included."""
+    import json
+
     path = Path(out_dir) / "report.md"
-    path.write_text(report_text(numbers, table))
+    sens = Path(out_dir) / "sensitivity.json"
+    study = json.loads(sens.read_text()) if sens.is_file() else None
+    path.write_text(report_text(numbers, table, sensitivity=study))
     return path

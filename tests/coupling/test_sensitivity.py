@@ -47,3 +47,18 @@ def test_bad_factors_and_outputs_are_refused():
     X = S.design(FS, trajectories=2)
     with pytest.raises(ValueError, match="finite"):
         S.morris_indices(X, {"y": np.full(X.shape[0], np.nan)}, FS)
+
+
+def test_report_section_lists_every_output_and_factor():
+    from coupling.report import sensitivity_section
+
+    X = S.design(FS, trajectories=2)
+    Y = {"d52_mm": 1e-8 * X[:, 0], "dT130_K": X[:, 1]}
+    study = {"runs": 8, "trajectories": 2, "mesh": 0.5, "factors": [vars(f) for f in FS],
+             "indices": S.morris_indices(X, Y, FS),
+             "outputs": [{"d52_mm": a, "dT130_K": b} for a, b in zip(Y["d52_mm"], Y["dT130_K"],
+                                                                     strict=True)]}
+    text = "\n".join(sensitivity_section(study))
+    assert "| d52_mm |" in text and "| dT130_K |" in text
+    assert "a: mu*" in text and "b: mu*" in text
+    assert "| d52_mm | 0.8 - 1.2 | 0.6 +- " in text  # mu* over the 60 MPa of a: 1e-8 * 6e7
