@@ -22,8 +22,14 @@ import numpy as np
 
 from macro.material.crush.kinds import KIND_CH_FULL, KIND_CH_SIMPLE
 from macro.material.elastic import elastic_params, elastic_wave_speed
-from macro.material.kinds import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_POROUS
-from macro.material.library import ElasticMaterial, MieGruneisenMaterial, PorousMaterial
+from macro.material.j2_metal import JS_EPS_P, j2_metal_initial_state, j2_metal_params
+from macro.material.kinds import MAT_ELASTIC, MAT_J2_METAL, MAT_MIE_GRUNEISEN, MAT_POROUS
+from macro.material.library import (
+    ElasticMaterial,
+    J2Material,
+    MieGruneisenMaterial,
+    PorousMaterial,
+)
 from macro.material.mie_gruneisen import mie_gruneisen_initial_state, mie_gruneisen_params
 from macro.material.porosity.algorithm1 import (
     EP_ALPHA0,
@@ -65,7 +71,7 @@ from macro.material.strength import (
 from macro.material.thermal import T0_ROOM_K
 
 __all__ = ["MaterialPoint", "material_point", "elastic_point", "mie_gruneisen_point",
-           "porous_point", "resolve_law"]
+           "porous_point", "j2_metal_point", "resolve_law"]
 
 
 @dataclass(frozen=True)
@@ -116,6 +122,16 @@ def mie_gruneisen_point(material: MieGruneisenMaterial) -> MaterialPoint:
     return MaterialPoint(kind=MAT_MIE_GRUNEISEN, params=params,
                          state0=mie_gruneisen_initial_state(), rho0=material.rho,
                          wave_speed0=material.c_longitudinal)
+
+
+def j2_metal_point(material: J2Material) -> MaterialPoint:
+    """The J2 elastic-plastic metal (``macro.material.j2_metal``); records plastic_strain."""
+    params = j2_metal_params(material.K, material.mu, material.rho, material.sigma_y,
+                             material.hardening, material.power_coefficient,
+                             material.power_exponent, material.rate_D, material.rate_q)
+    return MaterialPoint(kind=MAT_J2_METAL, params=params, state0=j2_metal_initial_state(),
+                         rho0=material.rho, wave_speed0=material.c_longitudinal,
+                         fields={"plastic_strain": JS_EPS_P})
 
 
 def resolve_law(rve, material, resolver=None):
@@ -201,8 +217,10 @@ def porous_point(material: PorousMaterial, law=None, heating="off", solver=None,
 
 def material_point(material, law=None, heating="off", solver=None, info=None):
     """The :class:`MaterialPoint` of a library material (``macro.material.library``):
-    elastic, Mie-Gruneisen or porous (``law``, ``heating``, ``solver``, ``info`` apply to
-    porous materials only)."""
+    elastic, Mie-Gruneisen, J2 metal or porous (``law``, ``heating``, ``solver``, ``info``
+    apply to porous materials only)."""
+    if isinstance(material, J2Material):
+        return j2_metal_point(material)
     if isinstance(material, MieGruneisenMaterial):
         return mie_gruneisen_point(material)
     if isinstance(material, ElasticMaterial):

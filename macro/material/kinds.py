@@ -12,5 +12,8 @@ MAT_MIE_GRUNEISEN = 1
 MAT_POROUS = 2
 """The porous specimen: Algorithm 1, J2, heating (``macro.material.porous``)."""
 
+MAT_J2_METAL = 3
+"""J2 elastic-plastic metal, isotropic hardening, optional rate (``macro.material.j2_metal``)."""
+
 MATERIAL_KIND_NAMES = {MAT_ELASTIC: "elastic", MAT_MIE_GRUNEISEN: "mie_gruneisen",
-                       MAT_POROUS: "porous"}
+                       MAT_POROUS: "porous", MAT_J2_METAL: "j2_metal"}

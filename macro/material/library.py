@@ -7,6 +7,12 @@ and the text of its Section 4.  Three built-ins:
 - ``steel_304``: the plunger, Mie-Gruneisen (Table 1, "plunger");
 - ``nial_30_70``: the porous Ni/Al 30/70 specimen (Table 1, "specimen").
 
+Beyond the paper, J2 elastic-plastic metals (``J2Material``, ``macro.material.j2_metal``):
+
+- ``copper_kamoulakos``: the copper of the Taylor-bar benchmark (Kamoulakos 1990);
+- ``steel_4340``: 4340 steel with Johnson-Cook's (1985) quasi-static hardening
+  A + B eps_p^n (the sleeve of ``examples/sleeve_study.py``).
+
 ``get_material(name)`` returns one; ``material.with_overrides(**kw)`` returns a
 validated copy with some fields replaced.
 """
@@ -214,6 +220,51 @@ class PorousMaterial(_Overridable):
         return np.ascontiguousarray([self.mu_s, self.Y, a0], dtype=np.float64)
 
 
+@dataclass(frozen=True)
+class J2Material(_Overridable):
+    """J2 elastic-plastic metal (``macro.material.j2_metal``): rho [kg/m3], E [Pa], nu [-],
+    yield stress sigma_y [Pa], linear hardening H [Pa], power-law hardening B [Pa] and
+    exponent n (g = sigma_y + H eps_p + B eps_p^n), Cowper-Symonds rate_D [1/s] (0: rate
+    independent) and rate_q [-] (R = 1 + (epsdot_p / D)^(1/q))."""
+
+    name: str
+    rho: float
+    E: float
+    nu: float
+    sigma_y: float
+    hardening: float = 0.0
+    power_coefficient: float = 0.0
+    power_exponent: float = 1.0
+    rate_D: float = 0.0
+    rate_q: float = 1.0
+
+    def __post_init__(self):
+        _check("rho", self.rho, 0.0, unit="kg/m3")
+        _check("E", self.E, 0.0, unit="Pa")
+        _check("nu", self.nu, 0.0, 0.5, lo_open=False)
+        _check("sigma_y", self.sigma_y, 0.0, unit="Pa")
+        _check("hardening", self.hardening, 0.0, lo_open=False, unit="Pa")
+        _check("power_coefficient", self.power_coefficient, 0.0, lo_open=False, unit="Pa")
+        _check("power_exponent", self.power_exponent, 0.0, 1.0, hi_open=False)
+        _check("rate_D", self.rate_D, 0.0, lo_open=False, unit="1/s")
+        _check("rate_q", self.rate_q, 0.0)
+
+    @property
+    def mu(self):
+        """Shear modulus E / (2 (1 + nu)) [Pa]."""
+        return self.E / (2.0 * (1.0 + self.nu))
+
+    @property
+    def K(self):
+        """Bulk modulus E / (3 (1 - 2 nu)) [Pa]."""
+        return self.E / (3.0 * (1.0 - 2.0 * self.nu))
+
+    @property
+    def c_longitudinal(self):
+        """Uniaxial-strain (P-wave) speed sqrt((K + 4 mu / 3) / rho) [m/s]."""
+        return math.sqrt((self.K + 4.0 / 3.0 * self.mu) / self.rho)
+
+
 # Table 1, projectile: rho_0 = 1.932 g/cm3, nu = 0.45, E = 21.6 GPa (linear elastic).
 DELRIN_STEEL = ElasticMaterial(name="delrin_steel", rho=1932.0, E=21.6e9, nu=0.45)
 
@@ -239,7 +290,19 @@ NIAL_30_70 = PorousMaterial(
     Q=47.27e9, q=8.09, tmd=0.70, sigma_0=90e6, inv_n=0.1, inv_m=0.005, eps_rate0=1.0,
     eps0=1e-3)
 
-MATERIALS = {"delrin_steel": DELRIN_STEEL, "steel_304": STEEL_304, "nial_30_70": NIAL_30_70}
+# Kamoulakos (1990), "A simple benchmark for impact": copper Taylor bar, E = 117 GPa,
+# nu = 0.35, rho = 8930 kg/m3, yield 400 MPa, linear hardening 100 MPa, no rate effect.
+COPPER_KAMOULAKOS = J2Material(name="copper_kamoulakos", rho=8930.0, E=117e9, nu=0.35,
+                               sigma_y=400e6, hardening=100e6)
+
+# 4340 steel, Johnson & Cook (1985) quasi-static part A + B eps_p^n: A = 792 MPa,
+# B = 510 MPa, n = 0.26; E = 200 GPa, nu = 0.29, rho = 7830 kg/m3 (their Table 1);
+# their rate and thermal terms are not used.
+STEEL_4340 = J2Material(name="steel_4340", rho=7830.0, E=200e9, nu=0.29, sigma_y=792e6,
+                        power_coefficient=510e6, power_exponent=0.26)
+
+MATERIALS = {"delrin_steel": DELRIN_STEEL, "steel_304": STEEL_304, "nial_30_70": NIAL_30_70,
+             "copper_kamoulakos": COPPER_KAMOULAKOS, "steel_4340": STEEL_4340}
 
 
 def get_material(name):

@@ -21,7 +21,8 @@ import math
 
 from macro.jit import hot
 from macro.material.elastic import hencky_update, hencky_update_reference
-from macro.material.kinds import MAT_ELASTIC, MAT_MIE_GRUNEISEN, MAT_POROUS
+from macro.material.j2_metal import j2_metal_update, j2_metal_update_reference
+from macro.material.kinds import MAT_ELASTIC, MAT_J2_METAL, MAT_MIE_GRUNEISEN, MAT_POROUS
 from macro.material.mie_gruneisen import mie_gruneisen_update
 from macro.material.porous import porous_update, porous_update_reference
 
@@ -38,6 +39,8 @@ def material_update(kind, params, state, F11, F12, F21, F22, F33, dt):
         return mie_gruneisen_update(params, state, F11, F12, F21, F22, F33)
     if kind == MAT_ELASTIC:
         return hencky_update(params, F11, F12, F21, F22, F33)
+    if kind == MAT_J2_METAL:
+        return j2_metal_update(params, state, F11, F12, F21, F22, F33, dt)
     nan = math.nan
     return nan, nan, nan, nan, nan
 
@@ -56,4 +59,6 @@ def material_update_reference(kind, params, state, F11, F12, F21, F22, F33, dt):
         return _mie_gruneisen_py(params, state, F11, F12, F21, F22, F33)
     if kind == MAT_ELASTIC:
         return hencky_update_reference(params, F11, F12, F21, F22, F33)
+    if kind == MAT_J2_METAL:
+        return j2_metal_update_reference(params, state, F11, F12, F21, F22, F33, dt)
     return (math.nan,) * 5
