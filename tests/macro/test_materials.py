@@ -8,7 +8,8 @@ from macro.material import library as mt
 
 
 def test_registry_and_unknown_name():
-    assert set(mt.MATERIALS) == {"delrin_steel", "steel_304", "nial_30_70"}
+    assert set(mt.MATERIALS) == {"delrin_steel", "steel_304", "nial_30_70", "copper_kamoulakos",
+                                 "steel_4340"}
     with pytest.raises(ValueError, match="delrin_steel"):
         mt.get_material("unobtainium")
 
