@@ -181,14 +181,17 @@ class Drive:
 class Wall:
     """A rigid wall through ``point`` [m] with unit ``normal`` (towards the side the
     nodes of ``nodes`` (node-set names "body.set") stay on): penalty ``stiffness`` K
-    [N/m3] (force K gap per unit contact area), Coulomb ``friction`` mu >= 0."""
+    [N/m3] (force K gap per unit contact area; None: automatic, as
+    ``macro.plane.contact.Contact``), Coulomb ``friction`` mu >= 0, normal ``damping``
+    as a fraction of critical (``macro.plane.contact``)."""
 
     name: str
     nodes: tuple
     point: tuple
     normal: tuple
-    stiffness: float
+    stiffness: float | None = None
     friction: float = 0.0
+    damping: float = 0.1
 
     def __post_init__(self):
         n = np.asarray(self.normal, dtype=np.float64)
@@ -200,12 +203,16 @@ class Wall:
         if p.shape != (2,) or not np.all(np.isfinite(p)):
             raise ValueError(f"wall {self.name}: point = {self.point}; allowed two numbers")
         object.__setattr__(self, "point", tuple(p.tolist()))
-        if not (math.isfinite(self.stiffness) and self.stiffness > 0.0):
+        if self.stiffness is not None and not (math.isfinite(self.stiffness)
+                                               and self.stiffness > 0.0):
             raise ValueError(f"wall {self.name}: stiffness = {self.stiffness} N/m3 is out of "
                              "range; allowed > 0")
         if not (math.isfinite(self.friction) and self.friction >= 0.0):
             raise ValueError(f"wall {self.name}: friction = {self.friction} is out of range; "
                              "allowed >= 0")
+        if not (math.isfinite(self.damping) and 0.0 <= self.damping <= 1.0):
+            raise ValueError(f"wall {self.name}: damping = {self.damping} is out of range; "
+                             "allowed 0 <= damping <= 1 (fraction of critical)")
         if isinstance(self.nodes, str) or not self.nodes:
             raise ValueError(f"wall {self.name}: nodes must be a non-empty list of node sets")
 

@@ -9,13 +9,21 @@ Normal force on the slave node f_n = -k g n with k = K A_s (K [N/m3] the penalty
 contact area as in the 1D solver, A_s the slave node's tributary area per unit thickness
 or per radian), the reaction -(1 - xi) f, -xi f on a, b. Coulomb friction (mu) by an
 elastic-slip tangential spring of the same k: f_t <- f_t - k du_t (du_t the slip
-increment of the step along the segment), capped at mu |f_n|. Rigid walls: the same with
-a fixed plane (point p, normal n): g = (x - p) . n.
+increment of the step along the segment), capped at mu |f_n|. A normal damping force
+-c dg/dt, c = 2 zeta sqrt(k m_eff) (m_eff = m_s m_m / (m_s + m_m), m_m = (1 - xi) m_a +
+xi m_b; dg/dt from the increments of the step; only on nodes already in contact at the
+last pass, so that a node arriving at speed gets no damping impulse), removes the
+chatter of the penalty spring, whose undamped oscillation at omega dt ~ 1.6 otherwise
+gains or loses energy whenever the step changes (docs/model/plane.md); f_n + f_d is
+kept >= 0 (no adhesion).
+Rigid walls: the same with a fixed plane (point p, normal n): g = (x - p) . n,
+m_eff = m_s.
 
 The work of all contact forces is booked by the solver (trapezoid of the force times the
 nodal displacement increments): contact energy = stored penalty energy + friction
 dissipation. Stable step per slave node (Gershgorin): omega^2 <= omega_e^2 + k (1/m_s +
-1/m_master,min), omega_e^2 the largest element bound at the node.
+1/m_master,min), omega_e^2 the largest element bound at the node, damped by zeta:
+dt = 2/omega (sqrt(1 + zeta^2) - zeta).
 """
 
 from __future__ import annotations
@@ -27,17 +35,24 @@ from dataclasses import dataclass
 from macro.jit import hot
 
 Contacts = namedtuple("Contacts", ["slave", "area", "sl_off", "seg", "sg_off", "K", "mu",
-                                   "depth", "mmin", "ft", "fn", "force", "closed"])
+                                   "zeta", "depth", "mmin", "ft", "fn", "force", "closed"])
 """Node-to-segment contacts: slave nodes and tributary areas (concatenated, offsets
 sl_off per contact), master segments (n x 2 node pairs, offsets sg_off), per contact the
-penalty K [N/m3], friction mu, capture depth [m], smallest master node mass [kg/m or
-kg/rad]; per slave node the tangential force ft [N/m or N/rad] and normal force fn; per
-contact the sum of normal forces and a 'closed once' flag."""
-Walls = namedtuple("Walls", ["node", "area", "off", "point", "normal", "K", "mu", "ft",
-                             "fn", "force", "closed"])
+penalty K [N/m3], friction mu, damping ratio zeta, capture depth [m], smallest master
+node mass [kg/m or kg/rad]; per slave node the tangential force ft [N/m or N/rad] and
+normal force fn; per contact the sum of normal forces and a 'closed once' flag."""
+Walls = namedtuple("Walls", ["node", "area", "off", "point", "normal", "K", "mu", "zeta",
+                             "ft", "fn", "force", "closed"])
 """Rigid walls: nodes and tributary areas (offsets off per wall), per wall point (2),
-unit normal (2), K [N/m3], mu; per node ft, fn; per wall the force vector (2) on the
-bodies and a 'closed once' flag."""
+unit normal (2), K [N/m3], mu, damping ratio zeta; per node ft, fn; per wall the force
+vector (2) on the bodies and a 'closed once' flag."""
+
+PENALTY_SCALE = 1.0
+"""The automatic penalty K = PENALTY_SCALE x min(rho0 c0^2 / h) of the faces in contact
+[N/m3]: the stiffness of one element layer of the softer face. Stiffer penalties make
+the contact spring the fastest mode of the mesh and its chatter costs energy accuracy
+(docs/model/plane.md: 1e16 N/m3 on 0.5 mm steel elements, 20 x this, drifts 4 % in a
+wall rebound; this value, 0.1 %)."""
 
 XI_TOL = 1e-3
 """Projection tolerance on xi: a node at a segment end is caught by either segment."""
@@ -48,20 +63,27 @@ STATUS_INTERPENETRATION = 5
 @dataclass(frozen=True)
 class Contact:
     """Penalty contact: the nodes of ``slave`` ("body.set") against the boundary segments
-    of ``master`` ("body.set"); ``stiffness`` K [N/m3], Coulomb ``friction`` mu."""
+    of ``master`` ("body.set"); ``stiffness`` K [N/m3] (None: automatic,
+    :data:`PENALTY_SCALE` x the smaller rho0 c0^2 / h of the two faces), Coulomb
+    ``friction`` mu, normal ``damping`` (fraction of critical)."""
 
     slave: str
     master: str
-    stiffness: float
+    stiffness: float | None = None
     friction: float = 0.0
+    damping: float = 0.1
 
     def __post_init__(self):
-        if not (math.isfinite(self.stiffness) and self.stiffness > 0.0):
+        if self.stiffness is not None and not (math.isfinite(self.stiffness)
+                                               and self.stiffness > 0.0):
             raise ValueError(f"contact {self.key}: stiffness = {self.stiffness} N/m3 is out "
                              "of range; allowed > 0")
         if not (math.isfinite(self.friction) and self.friction >= 0.0):
             raise ValueError(f"contact {self.key}: friction = {self.friction} is out of "
                              "range; allowed >= 0")
+        if not (math.isfinite(self.damping) and 0.0 <= self.damping <= 1.0):
+            raise ValueError(f"contact {self.key}: damping = {self.damping} is out of "
+                             "range; allowed 0 <= damping <= 1 (fraction of critical)")
         if self.slave.split(".")[0] == self.master.split(".")[0]:
             raise ValueError(f"contact {self.key}: slave and master are on the same body "
                              "(self-contact is not supported)")
@@ -91,10 +113,18 @@ def _friction(ft_old, du_t, kn, fnv, mu):
     return ft
 
 
+@hot(inline=True)
+def _damping(dt, kn, m_eff, zeta, dg):
+    """Normal damping force -c dg/dt of the penalty (0 at the initial pass dt = 0)."""
+    if dt > 0.0 and zeta > 0.0:
+        return -2.0 * zeta * math.sqrt(kn * m_eff) * dg / dt
+    return 0.0
+
+
 @hot
-def contact_pass(nodes, con, status):
+def contact_pass(dt, nodes, con, status):
     """Node-to-segment penalty forces into nodes.f and nodes.fc; returns the contacts'
-    stable step [s] (inf without contacts)."""
+    stable step [s] (inf without contacts); dt [s] the step just taken (0: at rest)."""
     x = nodes.x
     dx = nodes.dx
     f = nodes.f
@@ -107,12 +137,14 @@ def contact_pass(nodes, con, status):
         K = con.K[k]
         mu = con.mu[k]
         depth = con.depth[k]
+        zeta = con.zeta[k]
         inv_mm = 1.0 / con.mmin[k]
+        damp = math.sqrt(1.0 + zeta * zeta) - zeta
         for s in range(con.sl_off[k], con.sl_off[k + 1]):
             i = con.slave[s]
             kn = K * con.area[s]
             w2 = om2[i] + kn * (1.0 / mass[i] + inv_mm)
-            dts = 2.0 / math.sqrt(w2)
+            dts = 2.0 / math.sqrt(w2) * damp
             if dts < dt_min:
                 dt_min = dts
             best = -1
@@ -162,17 +194,21 @@ def contact_pass(nodes, con, status):
                 continue
             a = con.seg[best, 0]
             b = con.seg[best, 1]
+            dgx = dx[i, 0] - (1.0 - bxi) * dx[a, 0] - bxi * dx[b, 0]
+            dgy = dx[i, 1] - (1.0 - bxi) * dx[a, 1] - bxi * dx[b, 1]
+            mm = (1.0 - bxi) * mass[a] + bxi * mass[b]
             fnv = -kn * bg
+            if con.fn[s] > 0.0:
+                fnv += _damping(dt, kn, mass[i] * mm / (mass[i] + mm), zeta,
+                                dgx * bnx + dgy * bny)
+            if fnv < 0.0:
+                fnv = 0.0
             con.fn[s] = fnv
             con.force[k] += fnv
             con.closed[k] = 1
             ftv = 0.0
             if mu > 0.0:
-                tx = -bny
-                ty = bnx
-                dux = dx[i, 0] - (1.0 - bxi) * dx[a, 0] - bxi * dx[b, 0]
-                duy = dx[i, 1] - (1.0 - bxi) * dx[a, 1] - bxi * dx[b, 1]
-                ftv = _friction(con.ft[s], dux * tx + duy * ty, kn, fnv, mu)
+                ftv = _friction(con.ft[s], -dgx * bny + dgy * bnx, kn, fnv, mu)
             con.ft[s] = ftv
             fx = fnv * bnx - ftv * bny
             fy = fnv * bny + ftv * bnx
@@ -183,9 +219,9 @@ def contact_pass(nodes, con, status):
 
 
 @hot
-def wall_pass(nodes, walls):
+def wall_pass(dt, nodes, walls):
     """Rigid-wall penalty forces into nodes.f and nodes.fc; returns the walls' stable step
-    [s] (inf without walls)."""
+    [s] (inf without walls); dt [s] the step just taken (0: at rest)."""
     x = nodes.x
     dx = nodes.dx
     f = nodes.f
@@ -198,12 +234,14 @@ def wall_pass(nodes, walls):
         ny = walls.normal[w, 1]
         K = walls.K[w]
         mu = walls.mu[w]
+        zeta = walls.zeta[w]
+        damp = math.sqrt(1.0 + zeta * zeta) - zeta
         walls.force[w, 0] = 0.0
         walls.force[w, 1] = 0.0
         for s in range(walls.off[w], walls.off[w + 1]):
             i = walls.node[s]
             kn = K * walls.area[s]
-            dts = 2.0 / math.sqrt(nodes.omega2[i] + kn / nodes.mass[i])
+            dts = 2.0 / math.sqrt(nodes.omega2[i] + kn / nodes.mass[i]) * damp
             if dts < dt_min:
                 dt_min = dts
             g = (x[i, 0] - px) * nx + (x[i, 1] - py) * ny
@@ -212,6 +250,10 @@ def wall_pass(nodes, walls):
                 walls.ft[s] = 0.0
                 continue
             fnv = -kn * g
+            if walls.fn[s] > 0.0:
+                fnv += _damping(dt, kn, nodes.mass[i], zeta, dx[i, 0] * nx + dx[i, 1] * ny)
+            if fnv < 0.0:
+                fnv = 0.0
             walls.fn[s] = fnv
             walls.closed[w] = 1
             ftv = 0.0

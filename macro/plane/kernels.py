@@ -276,8 +276,8 @@ def force_pass(dt, nodes, mesh, bodies, elems, contacts, walls, status):
     dte, emin, rate = element_pass(dt, nodes, mesh, bodies, elems, status)
     if status[0] != STATUS_OK:
         return 0.0, 0.0
-    dtc = contact_pass(nodes, contacts, status)
-    dtw = wall_pass(nodes, walls)
+    dtc = contact_pass(dt, nodes, contacts, status)
+    dtw = wall_pass(dt, nodes, walls)
     status[2] = DT_ELEMENT
     status[3] = emin
     dtm = dte
@@ -332,8 +332,8 @@ def advance(clock, nodes, mesh, bodies, elems, contacts, walls, drives, tally, s
     steps = 0
     while t < t_stop and status[0] == STATUS_OK:
         dt = dt_next
-        if t + dt > t_stop:
-            dt = t_stop - t
+        if t + dt > t_stop:  # land on t_stop in equal steps (no short last step)
+            dt = (t_stop - t) / math.ceil((t_stop - t) / dt * (1.0 - 1e-12))
         if not (dt > DT_VANISHED):
             if t_stop - t <= 1e-12 * max(abs(t_stop), DT_VANISHED):
                 t = t_stop

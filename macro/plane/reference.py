@@ -147,17 +147,25 @@ def element_pass(dt, nodes, mesh, bodies, elems, status):
     return float(dte[e_min]), e_min, float(rate.max())
 
 
-def contact_pass(nodes, con, status):
+def _damping(dt, kn, m_eff, zeta, dg):
+    if dt > 0.0 and zeta > 0.0:
+        return -2.0 * zeta * math.sqrt(kn * m_eff) * dg / dt
+    return 0.0
+
+
+def contact_pass(dt, nodes, con, status):
     """Plain-Python twin of macro.plane.contact.contact_pass."""
-    x, dx, f, fc = nodes.x, nodes.dx, nodes.f, nodes.fc
+    x, dx, f, fc, mass = nodes.x, nodes.dx, nodes.f, nodes.fc, nodes.mass
     dt_min = math.inf
     for k in range(con.K.size):
         con.force[k] = 0.0
+        zeta = con.zeta[k]
+        damp = math.sqrt(1 + zeta ** 2) - zeta
         for s in range(con.sl_off[k], con.sl_off[k + 1]):
             i = con.slave[s]
             kn = con.K[k] * con.area[s]
-            dt_min = min(dt_min, 2.0 / math.sqrt(nodes.omega2[i]
-                                                 + kn * (1 / nodes.mass[i] + 1 / con.mmin[k])))
+            dt_min = min(dt_min, damp * 2.0 / math.sqrt(
+                nodes.omega2[i] + kn * (1 / mass[i] + 1 / con.mmin[k])))
             segs = con.seg[con.sg_off[k]:con.sg_off[k + 1]]
             t = x[segs[:, 1]] - x[segs[:, 0]]
             r = x[i] - x[segs[:, 0]]
@@ -179,14 +187,18 @@ def contact_pass(nodes, con, status):
             a, b = segs[m]
             xim = min(max(xi[m], 0.0), 1.0)
             n = nrm[m]
+            du = dx[i] - (1 - xim) * dx[a] - xim * dx[b]
+            mm = (1 - xim) * mass[a] + xim * mass[b]
             fnv = -kn * g[m]
+            if con.fn[s] > 0.0:
+                fnv += _damping(dt, kn, mass[i] * mm / (mass[i] + mm), zeta, float(du @ n))
+            fnv = max(fnv, 0.0)
             con.fn[s] = fnv
             con.force[k] += fnv
             con.closed[k] = 1
             ft = 0.0
             if con.mu[k] > 0.0:
                 tang = np.array([-n[1], n[0]])
-                du = dx[i] - (1 - xim) * dx[a] - xim * dx[b]
                 ft = float(np.clip(con.ft[s] - kn * du @ tang, -con.mu[k] * fnv,
                                    con.mu[k] * fnv))
             con.ft[s] = ft
@@ -197,23 +209,28 @@ def contact_pass(nodes, con, status):
     return dt_min
 
 
-def wall_pass(nodes, walls):
+def wall_pass(dt, nodes, walls):
     """Plain-Python twin of macro.plane.contact.wall_pass."""
     x, dx, f, fc = nodes.x, nodes.dx, nodes.f, nodes.fc
     dt_min = math.inf
     for w in range(walls.K.size):
+        zeta = walls.zeta[w]
+        damp = math.sqrt(1 + zeta ** 2) - zeta
         n = walls.normal[w]
         tang = np.array([-n[1], n[0]])
         walls.force[w] = 0.0
         for s in range(walls.off[w], walls.off[w + 1]):
             i = walls.node[s]
             kn = walls.K[w] * walls.area[s]
-            dt_min = min(dt_min, 2.0 / math.sqrt(nodes.omega2[i] + kn / nodes.mass[i]))
+            dt_min = min(dt_min, damp * 2.0 / math.sqrt(nodes.omega2[i] + kn / nodes.mass[i]))
             g = float((x[i] - walls.point[w]) @ n)
             if not g < 0.0:
                 walls.fn[s] = walls.ft[s] = 0.0
                 continue
             fnv = -kn * g
+            if walls.fn[s] > 0.0:
+                fnv += _damping(dt, kn, nodes.mass[i], zeta, float(dx[i] @ n))
+            fnv = max(fnv, 0.0)
             walls.fn[s] = fnv
             walls.closed[w] = 1
             ft = 0.0
@@ -236,8 +253,8 @@ def force_pass(dt, nodes, mesh, bodies, elems, contacts, walls, status):
     dte, emin, rate = element_pass(dt, nodes, mesh, bodies, elems, status)
     if status[0] != STATUS_OK:
         return 0.0, 0.0
-    dtc = contact_pass(nodes, contacts, status)
-    dtw = wall_pass(nodes, walls)
+    dtc = contact_pass(dt, nodes, contacts, status)
+    dtw = wall_pass(dt, nodes, walls)
     status[2], status[3] = DT_ELEMENT, emin
     dtm = dte
     if dtc < dtm:
@@ -267,7 +284,9 @@ def advance(clock, nodes, mesh, bodies, elems, contacts, walls, drives, tally, s
     dt_user, safety = clock[CL_DT_USER], clock[CL_SAFETY]
     steps = 0
     while t < t_stop and status[0] == STATUS_OK:
-        dt = min(dt_next, t_stop - t)
+        dt = dt_next
+        if t + dt > t_stop:
+            dt = (t_stop - t) / math.ceil((t_stop - t) / dt * (1.0 - 1e-12))
         if not (dt > DT_VANISHED):
             if t_stop - t <= 1e-12 * max(abs(t_stop), DT_VANISHED):
                 t = t_stop

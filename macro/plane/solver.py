@@ -17,11 +17,12 @@ import warnings
 import numpy as np
 
 from macro.material.kinds import MAT_POROUS
+from macro.material.point import material_update
 from macro.material.porosity.algorithm1 import ST_STATUS, porosity_status_message
 from macro.material.porosity.algorithm1 import STATUS_OK as POROSITY_OK
 from macro.plane import kernels, reference
 from macro.plane.boundary import COMPONENTS, Drive, Fix, Wall
-from macro.plane.contact import Contact, Contacts, Walls
+from macro.plane.contact import PENALTY_SCALE, Contact, Contacts, Walls
 from macro.plane.element import element_geometry
 from macro.plane.kernels import (
     CL_DT_NEXT,
@@ -217,6 +218,16 @@ class PlaneSimulation:
         self.clock = np.zeros(CLOCK_SIZE)
         self.tally = np.zeros(TALLY_SIZE)
 
+    def _face_modulus(self, ref, segments):
+        """rho0 c0^2 / h [N/m3] of the face ``ref`` (c0 the body's wave speed at rest, h its
+        shortest segment): the stiffness of one element layer."""
+        b = self.bodies[self._body_of_set(ref)]
+        pt = b.point
+        c0 = material_update(pt.kind, pt.params, pt.state0.copy(), 1.0, 0.0, 0.0, 1.0, 1.0,
+                             kernels.NOMINAL_DT_AT_REST)[4]
+        h = float(np.hypot(*(self.X[segments[:, 1]] - self.X[segments[:, 0]]).T).min())
+        return pt.rho0 * c0 * c0 / h
+
     def _face(self, ref, what):
         """(global nodes, their tributary areas, global boundary segments) of node set ref."""
         k = self._body_of_set(ref)
@@ -232,11 +243,11 @@ class PlaneSimulation:
 
     def _assemble_contacts(self):
         slave, area, sl_off, seg, sg_off = [], [], [0], [], [0]
-        K, mu, depth, mmin = [], [], [], []
+        K, mu, zeta, depth, mmin = [], [], [], [], []
         for c in self.contacts:
             if not isinstance(c, Contact):
                 raise ValueError(f"contacts: {c!r} is not a Contact")
-            s_nodes, s_area, _ = self._face(c.slave, f"contact {c.key}")
+            s_nodes, s_area, s_seg = self._face(c.slave, f"contact {c.key}")
             keep = s_area > 0.0
             if not keep.any():
                 raise ValueError(f"contact {c.key}: slave set names no boundary nodes")
@@ -246,8 +257,10 @@ class PlaneSimulation:
             sl_off.append(len(slave))
             seg += [tuple(e) for e in m_seg]
             sg_off.append(len(seg))
-            K.append(c.stiffness)
+            K.append(c.stiffness if c.stiffness is not None else PENALTY_SCALE * min(
+                self._face_modulus(c.slave, s_seg), self._face_modulus(c.master, m_seg)))
             mu.append(c.friction)
+            zeta.append(c.damping)
             L = np.hypot(*(self.X[m_seg[:, 1]] - self.X[m_seg[:, 0]]).T)
             depth.append(float(L.min()))
             mmin.append(float(self.mass[np.unique(m_seg)].min()))
@@ -256,20 +269,24 @@ class PlaneSimulation:
                         np.array(sl_off, dtype=np.int64),
                         np.array(seg, dtype=np.int64).reshape(-1, 2),
                         np.array(sg_off, dtype=np.int64), np.array(K, dtype=np.float64),
-                        np.array(mu, dtype=np.float64), np.array(depth, dtype=np.float64),
+                        np.array(mu, dtype=np.float64), np.array(zeta, dtype=np.float64),
+                        np.array(depth, dtype=np.float64),
                         np.array(mmin, dtype=np.float64), np.zeros(len(slave)),
                         np.zeros(len(slave)), np.zeros(nc), np.zeros(nc, dtype=np.int64))
 
     def _assemble_walls(self):
-        node, area, off = [], [], [0]
+        node, area, off, K = [], [], [0], []
         for w in self.walls:
             if not isinstance(w, Wall):
                 raise ValueError(f"walls: {w!r} is not a Wall")
             got = {}
+            moduli = []
             for ref in w.nodes:
-                nodes, a, _ = self._face(ref, f"wall {w.name}")
+                nodes, a, seg = self._face(ref, f"wall {w.name}")
+                moduli.append(self._face_modulus(ref, seg))
                 for i, ai in zip(nodes, a, strict=True):
                     got[int(i)] = got.get(int(i), 0.0) + ai
+            K.append(w.stiffness if w.stiffness is not None else PENALTY_SCALE * min(moduli))
             keep = [i for i in sorted(got) if got[i] > 0.0]
             node += keep
             area += [got[i] for i in keep]
@@ -279,8 +296,9 @@ class PlaneSimulation:
                      np.array(off, dtype=np.int64),
                      np.array([w.point for w in self.walls], dtype=np.float64).reshape(-1, 2),
                      np.array([w.normal for w in self.walls], dtype=np.float64).reshape(-1, 2),
-                     np.array([w.stiffness for w in self.walls], dtype=np.float64),
+                     np.array(K, dtype=np.float64),
                      np.array([w.friction for w in self.walls], dtype=np.float64),
+                     np.array([w.damping for w in self.walls], dtype=np.float64),
                      np.zeros(len(node)), np.zeros(len(node)), np.zeros((nw, 2)),
                      np.zeros(nw, dtype=np.int64))
 
@@ -352,7 +370,7 @@ class PlaneSimulation:
             raise FloatingPointError(
                 f"contact {c.key}: a slave node of {c.slave} went through the master face "
                 f"{c.master} (deeper than the capture depth) {when}; stiffness = "
-                f"{c.stiffness:.3g} N/m3 is too soft for this impact: raise it")
+                f"{self.contact_table.K[e]:.3g} N/m3 is too soft for this impact: raise it")
         name, local, where = self.locate(e)
         if code == STATUS_INVERTED:
             raise FloatingPointError(
