@@ -33,7 +33,12 @@ import math
 from collections import namedtuple
 
 from macro.jit import hot
+from macro.material.elastic import hencky_update
+from macro.material.j2_metal import j2_metal_update
+from macro.material.kinds import MAT_ELASTIC, MAT_J2_METAL, MAT_MIE_GRUNEISEN, MAT_POROUS
+from macro.material.mie_gruneisen import mie_gruneisen_update
 from macro.material.point import material_update
+from macro.material.porous import porous_update
 from macro.plane.boundary import curve_eval
 from macro.plane.contact import contact_pass, wall_pass
 from macro.plane.element import (
@@ -52,11 +57,12 @@ acceleration [m/s2], force [N per m of thickness, or N per radian], the last pos
 increment [m], contact/wall force of this and of the last pass, mass (n) [kg/m or
 kg/rad], inverse mass per component (0: fixed or prescribed), omega2 (n): the largest
 element frequency bound at the node [1/s2]."""
-Mesh = namedtuple("Mesh", ["conn", "elem_body", "b0", "V0", "gam", "Rc", "G0", "mratio",
-                           "axisym"])
-"""Per element: nodes (ne x 4), body, centre gradients b0 (ne x 8), reference volume V0
-[m2 or m3/rad], hourglass vector (ne x 4), mean reference radius (1 in plane strain),
-reference Gram matrix (ne x 3) [1/m2], mass ratio of the step bound; axisym 0 or 1."""
+Mesh = namedtuple("Mesh", ["conn", "elem_body", "body_off", "b0", "V0", "gam", "Rc", "G0",
+                           "mratio", "axisym"])
+"""Per element: nodes (ne x 4), body, (body_off: the first element of every body and the
+total, nb + 1), centre gradients b0 (ne x 8), reference volume V0 [m2 or m3/rad],
+hourglass vector (ne x 4), mean reference radius (1 in plane strain), reference Gram
+matrix (ne x 3) [1/m2], mass ratio of the step bound; axisym 0 or 1."""
 Bodies = namedtuple("Bodies", ["kind", "params", "rho0", "visc", "q1", "q2", "hg_k",
                                "hg_v"])
 """Per body: material kind, params row (padded), rho0 [kg/m3], Eq. 42 coefficient C, bulk
@@ -107,11 +113,34 @@ STATUS_DT_VANISHED = 4
 STATUS_INTERPENETRATION = 5
 
 
-@hot
-def element_pass(dt, nodes, mesh, bodies, elems, status):
-    """Internal and hourglass forces of every element into nodes.f, stresses, work;
-    returns (stable step [s], index of the element that sets it, largest |Fdot| [1/s]).
-    ``dt`` = 0: the evaluation at rest (no viscosity, no work)."""
+@hot(inline=True)
+def _begin(e, x, mesh):
+    """(ok, (F11, F12, F21, F22, F33, r_c)) of element e at the positions x; ok False for
+    a folded corner or (axisymmetric) a centre at r <= 0."""
+    conn = mesh.conn
+    n0 = conn[e, 0]
+    n1 = conn[e, 1]
+    n2 = conn[e, 2]
+    n3 = conn[e, 3]
+    F11, F12, F21, F22 = center_deformation(mesh.b0, e, x, n0, n1, n2, n3)
+    F33 = 1.0
+    rc = 0.0
+    ok = min_corner_cross(x, n0, n1, n2, n3) > 0.0
+    if mesh.axisym:
+        rc = 0.25 * (x[n0, 0] + x[n1, 0] + x[n2, 0] + x[n3, 0])
+        F33 = rc / mesh.Rc[e]
+        ok = ok and rc > 0.0
+    return ok, (F11, F12, F21, F22, F33, rc)
+
+
+@hot(inline=True)
+def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
+    """Viscosity, P, work, nodal and hourglass forces and the stable step of element e of
+    body b with F = Fv (F11, F12, F21, F22, F33, r_c) and the material's (s11, s22, s33,
+    s12, c) = sv; returns (ok, stable step [s], |Fdot| [1/s]); ok False for a non-finite
+    stress or wave speed."""
+    F11, F12, F21, F22, F33, rc = Fv
+    s11, s22, s33, s12, c = sv
     x = nodes.x
     f = nodes.f
     om2 = nodes.omega2
@@ -121,147 +150,265 @@ def element_pass(dt, nodes, mesh, bodies, elems, status):
     Fe = elems.F
     Pe = elems.P
     axisym = mesh.axisym
-    dt_mat = dt if dt > 0.0 else NOMINAL_DT_AT_REST
-    dt_min = math.inf
-    e_min = -1
-    rate_max = 0.0
-    for e in range(conn.shape[0]):
-        n0 = conn[e, 0]
-        n1 = conn[e, 1]
-        n2 = conn[e, 2]
-        n3 = conn[e, 3]
-        b = mesh.elem_body[e]
-        if not min_corner_cross(x, n0, n1, n2, n3) > 0.0:
+    det2 = F11 * F22 - F12 * F21
+    i11 = F22 / det2
+    i12 = -F12 / det2
+    i21 = -F21 / det2
+    i22 = F11 / det2
+    bb_in, smax2 = current_gram(mesh.G0, e, i11, i12, i21, i22)
+    bb = bb_in + 0.25 / (rc * rc) if axisym else bb_in
+    h = 1.0 / math.sqrt(smax2)
+    rho0 = bodies.rho0[b]
+    rho = rho0 / (det2 * F33)
+    qb = 0.0
+    Mv = 0.0
+    rate = 0.0
+    if dt > 0.0:
+        d11 = (F11 - Fe[e, 0]) / dt
+        d12 = (F12 - Fe[e, 1]) / dt
+        d21 = (F21 - Fe[e, 2]) / dt
+        d22 = (F22 - Fe[e, 3]) / dt
+        d33 = (F33 - Fe[e, 4]) / dt
+        rate = max(max(abs(d11), abs(d12)), max(abs(d21), abs(d22)))
+        # L = Fdot F^-1 (in plane) and L33 = Fdot33 / F33
+        L11 = d11 * i11 + d12 * i21
+        L12 = d11 * i12 + d12 * i22
+        L21 = d21 * i11 + d22 * i21
+        L22 = d21 * i12 + d22 * i22
+        L33 = d33 / F33
+        trD = L11 + L22 + L33
+        eta = bodies.visc[b] * rho * c * h
+        t3 = trD / 3.0
+        s11 += 2.0 * eta * (L11 - t3)
+        s22 += 2.0 * eta * (L22 - t3)
+        s33 += 2.0 * eta * (L33 - t3)
+        s12 += eta * (L12 + L21)
+        Mv = 4.0 / 3.0 * eta
+        if trD < 0.0:
+            qb = rho * h * (bodies.q2[b] * h * trD * trD - bodies.q1[b] * c * trD)
+            s11 -= qb
+            s22 -= qb
+            s33 -= qb
+            Mv += rho * h * (bodies.q1[b] * c - bodies.q2[b] * h * trD)
+    P11, P12, P21, P22, P33 = first_piola(s11, s22, s33, s12, F11, F12, F21, F22, F33)
+    if not (math.isfinite(P11) and math.isfinite(P12) and math.isfinite(P21)
+            and math.isfinite(P22) and math.isfinite(P33) and math.isfinite(c)
+            and c > 0.0):
+        return False, 0.0, 0.0
+    V0 = mesh.V0[e]
+    if dt > 0.0:
+        elems.work[e] += 0.5 * V0 * ((Pe[e, 0] + P11) * (F11 - Fe[e, 0])
+                                     + (Pe[e, 1] + P12) * (F12 - Fe[e, 1])
+                                     + (Pe[e, 2] + P21) * (F21 - Fe[e, 2])
+                                     + (Pe[e, 3] + P22) * (F22 - Fe[e, 3])
+                                     + (Pe[e, 4] + P33) * (F33 - Fe[e, 4]))
+    Fe[e, 0] = F11
+    Fe[e, 1] = F12
+    Fe[e, 2] = F21
+    Fe[e, 3] = F22
+    Fe[e, 4] = F33
+    Pe[e, 0] = P11
+    Pe[e, 1] = P12
+    Pe[e, 2] = P21
+    Pe[e, 3] = P22
+    Pe[e, 4] = P33
+    elems.sig[e, 0] = s11
+    elems.sig[e, 1] = s22
+    elems.sig[e, 2] = s33
+    elems.sig[e, 3] = s12
+    elems.qb[e] = qb
+    elems.c[e] = c
+    elems.rate[e] = rate
+    # hourglass: Q = k_h q + c_h dq/dt with the current b.b (flattened elements stiffen)
+    qx, qy = hourglass_mode(gam, e, x, conn[e, 0], conn[e, 1], conn[e, 2], conn[e, 3])
+    kh = bodies.hg_k[b] * rho * c * c * V0 * bb_in
+    Qx = kh * qx
+    Qy = kh * qy
+    hg = elems.hg
+    if dt > 0.0:
+        ch = bodies.hg_v[b] * rho * c * V0 * math.sqrt(bb_in)
+        Qx += ch * (qx - hg[e, 2]) / dt
+        Qy += ch * (qy - hg[e, 3]) / dt
+        elems.hg_work[e] += 0.5 * ((hg[e, 0] + Qx) * (qx - hg[e, 2])
+                                   + (hg[e, 1] + Qy) * (qy - hg[e, 3]))
+    hg[e, 0] = Qx
+    hg[e, 1] = Qy
+    hg[e, 2] = qx
+    hg[e, 3] = qy
+    # nodal forces f_I = -V0 (P b0_I + e_r P33 N_I / R_c) - Q Gamma_I
+    hoop = 0.25 * P33 / mesh.Rc[e] if axisym else 0.0
+    for k in range(4):
+        n = conn[e, k]
+        bx = b0[e, k]
+        by = b0[e, 4 + k]
+        gk = gam[e, k]
+        f[n, 0] -= V0 * (P11 * bx + P12 * by + hoop) + Qx * gk
+        f[n, 1] -= V0 * (P21 * bx + P22 * by) + Qy * gk
+    # stable step
+    mr = mesh.mratio[e]
+    gg = gam[e, 0] ** 2 + gam[e, 1] ** 2 + gam[e, 2] ** 2 + gam[e, 3] ** 2
+    w2 = 4.0 * mr * (c * c * bb + kh * gg / (rho0 * V0))
+    zeta = math.sqrt(w2) * Mv / (2.0 * rho * c * c)
+    for k in range(4):
+        n = conn[e, k]
+        if w2 > om2[n]:
+            om2[n] = w2
+    return True, damped_step(w2, zeta), rate
+
+
+# One loop per material kind: the update of that kind called directly. A loop over the
+# generic dispatcher (macro.material.point.material_update) pays ~100-300 ns per element
+# for the branches it does not take (measured: docs/model/plane.md, "Cost"), because
+# the porous branch is inlined into it; the generic loop stays for any other kind.
+
+
+@hot
+def _elastic_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status):
+    p = bodies.params[b]
+    dt_min, e_min, rate_max = math.inf, -1, 0.0
+    for e in range(e0, e1):
+        ok, Fv = _begin(e, nodes.x, mesh)
+        if not ok:
             status[0] = STATUS_INVERTED
             status[1] = e
             return 0.0, e, 0.0
-        F11, F12, F21, F22 = center_deformation(b0, e, x, n0, n1, n2, n3)
-        F33 = 1.0
-        rc = 0.0
-        Rc = mesh.Rc[e]
-        if axisym:
-            rc = 0.25 * (x[n0, 0] + x[n1, 0] + x[n2, 0] + x[n3, 0])
-            F33 = rc / Rc
-            if not rc > 0.0:
-                status[0] = STATUS_INVERTED
-                status[1] = e
-                return 0.0, e, 0.0
-        det2 = F11 * F22 - F12 * F21
-        s11, s22, s33, s12, c = material_update(bodies.kind[b], bodies.params[b],
-                                                elems.state[e], F11, F12, F21, F22, F33,
-                                                dt_mat)
-        i11 = F22 / det2
-        i12 = -F12 / det2
-        i21 = -F21 / det2
-        i22 = F11 / det2
-        bb, smax2 = current_gram(mesh.G0, e, i11, i12, i21, i22)
-        if axisym:
-            bb += 0.25 / (rc * rc)
-        h = 1.0 / math.sqrt(smax2)
-        rho0 = bodies.rho0[b]
-        rho = rho0 / (det2 * F33)
-        qb = 0.0
-        Mv = 0.0
-        rate = 0.0
-        if dt > 0.0:
-            d11 = (F11 - Fe[e, 0]) / dt
-            d12 = (F12 - Fe[e, 1]) / dt
-            d21 = (F21 - Fe[e, 2]) / dt
-            d22 = (F22 - Fe[e, 3]) / dt
-            d33 = (F33 - Fe[e, 4]) / dt
-            rate = max(max(abs(d11), abs(d12)), max(abs(d21), abs(d22)))
-            # L = Fdot F^-1 (in plane) and L33 = Fdot33 / F33
-            L11 = d11 * i11 + d12 * i21
-            L12 = d11 * i12 + d12 * i22
-            L21 = d21 * i11 + d22 * i21
-            L22 = d21 * i12 + d22 * i22
-            L33 = d33 / F33
-            trD = L11 + L22 + L33
-            eta = bodies.visc[b] * rho * c * h
-            t3 = trD / 3.0
-            s11 += 2.0 * eta * (L11 - t3)
-            s22 += 2.0 * eta * (L22 - t3)
-            s33 += 2.0 * eta * (L33 - t3)
-            s12 += eta * (L12 + L21)
-            Mv = 4.0 / 3.0 * eta
-            if trD < 0.0:
-                qb = rho * h * (bodies.q2[b] * h * trD * trD - bodies.q1[b] * c * trD)
-                s11 -= qb
-                s22 -= qb
-                s33 -= qb
-                Mv += rho * h * (bodies.q1[b] * c - bodies.q2[b] * h * trD)
-        P11, P12, P21, P22, P33 = first_piola(s11, s22, s33, s12, F11, F12, F21, F22, F33)
-        if not (math.isfinite(P11) and math.isfinite(P12) and math.isfinite(P21)
-                and math.isfinite(P22) and math.isfinite(P33) and math.isfinite(c)
-                and c > 0.0):
+        sv = hencky_update(p, Fv[0], Fv[1], Fv[2], Fv[3], Fv[4])
+        ok, dte, rate = _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems)
+        if not ok:
             status[0] = STATUS_NONFINITE
             status[1] = e
             return 0.0, e, 0.0
-        V0 = mesh.V0[e]
-        if dt > 0.0:
-            elems.work[e] += 0.5 * V0 * ((Pe[e, 0] + P11) * (F11 - Fe[e, 0])
-                                         + (Pe[e, 1] + P12) * (F12 - Fe[e, 1])
-                                         + (Pe[e, 2] + P21) * (F21 - Fe[e, 2])
-                                         + (Pe[e, 3] + P22) * (F22 - Fe[e, 3])
-                                         + (Pe[e, 4] + P33) * (F33 - Fe[e, 4]))
-        Fe[e, 0] = F11
-        Fe[e, 1] = F12
-        Fe[e, 2] = F21
-        Fe[e, 3] = F22
-        Fe[e, 4] = F33
-        Pe[e, 0] = P11
-        Pe[e, 1] = P12
-        Pe[e, 2] = P21
-        Pe[e, 3] = P22
-        Pe[e, 4] = P33
-        elems.sig[e, 0] = s11
-        elems.sig[e, 1] = s22
-        elems.sig[e, 2] = s33
-        elems.sig[e, 3] = s12
-        elems.qb[e] = qb
-        elems.c[e] = c
-        elems.rate[e] = rate
-        # hourglass: Q = k_h q + c_h dq/dt
-        qx, qy = hourglass_mode(gam, e, x, n0, n1, n2, n3)
-        G0e = mesh.G0[e, 0] + mesh.G0[e, 1]
-        kh = bodies.hg_k[b] * rho * c * c * V0 * G0e
-        Qx = kh * qx
-        Qy = kh * qy
-        hg = elems.hg
-        if dt > 0.0:
-            ch = bodies.hg_v[b] * rho * c * V0 * math.sqrt(G0e)
-            Qx += ch * (qx - hg[e, 2]) / dt
-            Qy += ch * (qy - hg[e, 3]) / dt
-            elems.hg_work[e] += 0.5 * ((hg[e, 0] + Qx) * (qx - hg[e, 2])
-                                       + (hg[e, 1] + Qy) * (qy - hg[e, 3]))
-        hg[e, 0] = Qx
-        hg[e, 1] = Qy
-        hg[e, 2] = qx
-        hg[e, 3] = qy
-        # nodal forces f_I = -V0 (P b0_I + e_r P33 N_I / R_c) - Q Gamma_I
-        hoop = 0.25 * P33 / Rc if axisym else 0.0
-        for k in range(4):
-            n = conn[e, k]
-            bx = b0[e, k]
-            by = b0[e, 4 + k]
-            gk = gam[e, k]
-            f[n, 0] -= V0 * (P11 * bx + P12 * by + hoop) + Qx * gk
-            f[n, 1] -= V0 * (P21 * bx + P22 * by) + Qy * gk
-        # stable step
-        mr = mesh.mratio[e]
-        gg = gam[e, 0] ** 2 + gam[e, 1] ** 2 + gam[e, 2] ** 2 + gam[e, 3] ** 2
-        w2 = 4.0 * mr * (c * c * bb + kh * gg / (rho0 * V0))
-        zeta = math.sqrt(w2) * Mv / (2.0 * rho * c * c)
-        dte = damped_step(w2, zeta)
-        for k in range(4):
-            n = conn[e, k]
-            if w2 > om2[n]:
-                om2[n] = w2
+        if dte < dt_min:
+            dt_min, e_min = dte, e
+        rate_max = max(rate_max, rate)
+    return dt_min, e_min, rate_max
+
+
+@hot
+def _mie_gruneisen_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status):
+    p = bodies.params[b]
+    dt_min, e_min, rate_max = math.inf, -1, 0.0
+    for e in range(e0, e1):
+        ok, Fv = _begin(e, nodes.x, mesh)
+        if not ok:
+            status[0] = STATUS_INVERTED
+            status[1] = e
+            return 0.0, e, 0.0
+        sv = mie_gruneisen_update(p, elems.state[e], Fv[0], Fv[1], Fv[2], Fv[3], Fv[4])
+        ok, dte, rate = _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems)
+        if not ok:
+            status[0] = STATUS_NONFINITE
+            status[1] = e
+            return 0.0, e, 0.0
+        if dte < dt_min:
+            dt_min, e_min = dte, e
+        rate_max = max(rate_max, rate)
+    return dt_min, e_min, rate_max
+
+
+@hot
+def _porous_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status):
+    p = bodies.params[b]
+    dtm = dt if dt > 0.0 else NOMINAL_DT_AT_REST
+    dt_min, e_min, rate_max = math.inf, -1, 0.0
+    for e in range(e0, e1):
+        ok, Fv = _begin(e, nodes.x, mesh)
+        if not ok:
+            status[0] = STATUS_INVERTED
+            status[1] = e
+            return 0.0, e, 0.0
+        sv = porous_update(p, elems.state[e], Fv[0], Fv[1], Fv[2], Fv[3], Fv[4], dtm)
+        ok, dte, rate = _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems)
+        if not ok:
+            status[0] = STATUS_NONFINITE
+            status[1] = e
+            return 0.0, e, 0.0
+        if dte < dt_min:
+            dt_min, e_min = dte, e
+        rate_max = max(rate_max, rate)
+    return dt_min, e_min, rate_max
+
+
+@hot
+def _j2_metal_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status):
+    p = bodies.params[b]
+    dtm = dt if dt > 0.0 else NOMINAL_DT_AT_REST
+    dt_min, e_min, rate_max = math.inf, -1, 0.0
+    for e in range(e0, e1):
+        ok, Fv = _begin(e, nodes.x, mesh)
+        if not ok:
+            status[0] = STATUS_INVERTED
+            status[1] = e
+            return 0.0, e, 0.0
+        sv = j2_metal_update(p, elems.state[e], Fv[0], Fv[1], Fv[2], Fv[3], Fv[4], dtm)
+        ok, dte, rate = _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems)
+        if not ok:
+            status[0] = STATUS_NONFINITE
+            status[1] = e
+            return 0.0, e, 0.0
+        if dte < dt_min:
+            dt_min, e_min = dte, e
+        rate_max = max(rate_max, rate)
+    return dt_min, e_min, rate_max
+
+
+@hot
+def _generic_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status):
+    p = bodies.params[b]
+    kind = bodies.kind[b]
+    dtm = dt if dt > 0.0 else NOMINAL_DT_AT_REST
+    dt_min, e_min, rate_max = math.inf, -1, 0.0
+    for e in range(e0, e1):
+        ok, Fv = _begin(e, nodes.x, mesh)
+        if not ok:
+            status[0] = STATUS_INVERTED
+            status[1] = e
+            return 0.0, e, 0.0
+        sv = material_update(kind, p, elems.state[e], Fv[0], Fv[1], Fv[2], Fv[3], Fv[4], dtm)
+        ok, dte, rate = _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems)
+        if not ok:
+            status[0] = STATUS_NONFINITE
+            status[1] = e
+            return 0.0, e, 0.0
+        if dte < dt_min:
+            dt_min, e_min = dte, e
+        rate_max = max(rate_max, rate)
+    return dt_min, e_min, rate_max
+
+
+@hot
+def element_pass(dt, nodes, mesh, bodies, elems, status):
+    """Internal and hourglass forces of every element into nodes.f, stresses, work;
+    returns (stable step [s], index of the element that sets it, largest |Fdot| [1/s]).
+    ``dt`` = 0: the evaluation at rest (no viscosity, no work). Bodies one after the
+    other, each through the loop of its material kind."""
+    dt_min = math.inf
+    e_min = -1
+    rate_max = 0.0
+    for b in range(bodies.kind.size):
+        e0 = mesh.body_off[b]
+        e1 = mesh.body_off[b + 1]
+        kind = bodies.kind[b]
+        if kind == MAT_POROUS:
+            dte, eb, rate = _porous_elements(dt, e0, e1, b, nodes, mesh, bodies, elems, status)
+        elif kind == MAT_ELASTIC:
+            dte, eb, rate = _elastic_elements(dt, e0, e1, b, nodes, mesh, bodies, elems,
+                                              status)
+        elif kind == MAT_MIE_GRUNEISEN:
+            dte, eb, rate = _mie_gruneisen_elements(dt, e0, e1, b, nodes, mesh, bodies,
+                                                    elems, status)
+        elif kind == MAT_J2_METAL:
+            dte, eb, rate = _j2_metal_elements(dt, e0, e1, b, nodes, mesh, bodies, elems,
+                                               status)
+        else:
+            dte, eb, rate = _generic_elements(dt, e0, e1, b, nodes, mesh, bodies, elems,
+                                              status)
+        if status[0] != STATUS_OK:
+            return 0.0, eb, 0.0
         if dte < dt_min:
             dt_min = dte
-            e_min = e
-        if rate > rate_max:
-            rate_max = rate
+            e_min = eb
+        rate_max = max(rate_max, rate)
     return dt_min, e_min, rate_max
 
 

@@ -75,9 +75,8 @@ def element_pass(dt, nodes, mesh, bodies, elems, status):
                     1) / det2[:, None, None]
     b_cur = np.einsum("eji,ejk->eik", np.stack([bx, by], 1), Finv)  # (ne, 4, 2) = b0 Finv
     G = np.einsum("eik,eil->ekl", b_cur, b_cur)
-    bb = np.trace(G, axis1=1, axis2=2)
-    if mesh.axisym:
-        bb = bb + 0.25 / rc ** 2
+    bb_in = np.trace(G, axis1=1, axis2=2)
+    bb = bb_in + 0.25 / rc ** 2 if mesh.axisym else bb_in
     smax2 = np.linalg.eigvalsh(G)[:, 1]
     h = 1.0 / np.sqrt(smax2)
     rho0 = bodies.rho0[eb]
@@ -122,11 +121,10 @@ def element_pass(dt, nodes, mesh, bodies, elems, status):
     elems.c[:] = c
     elems.rate[:] = rate
     q = np.einsum("ei,eik->ek", mesh.gam, P4)
-    G0e = mesh.G0[:, 0] + mesh.G0[:, 1]
-    kh = bodies.hg_k[eb] * rho * c * c * V0 * G0e
+    kh = bodies.hg_k[eb] * rho * c * c * V0 * bb_in
     Q = kh[:, None] * q
     if dt > 0.0:
-        ch = bodies.hg_v[eb] * rho * c * V0 * np.sqrt(G0e)
+        ch = bodies.hg_v[eb] * rho * c * V0 * np.sqrt(bb_in)
         Q += ch[:, None] * (q - elems.hg[:, 2:]) / dt
         elems.hg_work[:] += 0.5 * np.sum((elems.hg[:, :2] + Q) * (q - elems.hg[:, 2:]), axis=1)
     elems.hg[:, :2] = Q

@@ -191,8 +191,9 @@ class PlaneSimulation:
         self.nodes = Nodes(X, X.copy(), v, z2.copy(), z2.copy(), z2.copy(), z2.copy(),
                            z2.copy(), mass, inv_mass, np.zeros(n))
         elem_body = np.concatenate([np.full(b.elements, k) for k, b in enumerate(bodies)])
-        self.mesh = Mesh(np.ascontiguousarray(conn), elem_body.astype(np.int64), b0, V0, gam,
-                         Rc, G0, mratio, 1 if ax else 0)
+        self.mesh = Mesh(np.ascontiguousarray(conn), elem_body.astype(np.int64),
+                         self.elem_offset.astype(np.int64), b0, V0, gam, Rc, G0, mratio,
+                         1 if ax else 0)
         self.body_table = Bodies(
             np.array([b.point.kind for b in bodies], dtype=np.int64), params,
             np.array([b.point.rho0 for b in bodies]), np.array([b.viscosity for b in bodies]),
