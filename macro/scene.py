@@ -138,10 +138,18 @@ def parse_scene(text: str) -> Scene:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"scene is not valid TOML: {exc}") from None
+    # [2D hook] [run] geometry: "bar" (default) = this 1D parser; "plane_strain",
+    # "axisymmetric" -> macro.plane.scene (which imports nothing from this module)
+    geometry = data.get("run", {}).get("geometry", "bar") if isinstance(data.get("run"), dict) \
+        else "bar"
+    if geometry != "bar":
+        from macro.plane.scene import parse_plane_scene
+
+        return parse_plane_scene(text)
     unknown = set(data) - {"run", "body", "contact"}
     if unknown:
         raise ValueError(f"unknown scene key(s) {sorted(unknown)}; allowed run, body, contact")
-    run = dict(data.get("run", {}))
+    run = {k: v for k, v in data.get("run", {}).items() if k != "geometry"}
     for k in run:
         if k not in RUN_KEYS:
             raise ValueError(f"[run]: unknown key {k!r}; allowed {sorted(RUN_KEYS)}")

@@ -40,6 +40,12 @@ def run(args) -> int:
         scene = parse_scene(packaged_scene_text(args.scene))
     else:
         scene = load_scene(args.scene)
+    from macro.plane.scene import PlaneScene  # [2D hook] plane strain / axisymmetric scenes
+
+    if isinstance(scene, PlaneScene):
+        from coupling.impact_plane import run_plane_impact
+
+        return run_plane_impact(scene, args)
     if any(v is not None for v in (args.velocity, args.beta_c, args.elements, args.sigma0,
                                    args.rve)):
         scene = with_changes(scene, velocity=args.velocity, beta_c=args.beta_c,

@@ -9,7 +9,8 @@ Data (frozen dataclasses) the scene builds and the driver assembles:
   u(t) [m] (a piston). The history is a :class:`MotionCurve`, a piecewise polynomial in
   the scaled time s = (t - t_k) / T_k of each segment (well conditioned for a 6th-degree
   fit over 150 us): built by :func:`constant_velocity`, :func:`polynomial_displacement`
-  (u = sum c_k t^k up to ``until``, then the velocity at ``until`` is held),
+  (u = sum c_k t^k up to ``until``, then the velocity at ``until`` is held, or the
+  nodes stop),
   :func:`velocity_table` (piecewise-linear velocity, integrated exactly; the last
   velocity is held) and :func:`displacement_table` (monotone cubic PCHIP interpolation of
   (t, u) pairs, continuous velocity; the last displacement is held).
@@ -79,9 +80,13 @@ def constant_velocity(v) -> MotionCurve:
                        source={"velocity": float(v)})
 
 
-def polynomial_displacement(coefficients, until) -> MotionCurve:
-    """u = sum_k c_k t^k [m] (t [s], c_k SI) for 0 <= t <= until [s], then the velocity
-    at ``until`` held. u(0) = c_0 should be 0 (the nodes start where the mesh is)."""
+def polynomial_displacement(coefficients, until, after="velocity") -> MotionCurve:
+    """u = sum_k c_k t^k [m] (t [s], c_k SI) for 0 <= t <= until [s]; after ``until``
+    the velocity there is held (``after`` = "velocity") or the nodes stop ("stop").
+    u(0) = c_0 should be 0 (the nodes start where the mesh is)."""
+    if after not in ("velocity", "stop"):
+        raise ValueError(f"displacement polynomial: after = {after!r}; allowed 'velocity', "
+                         "'stop'")
     c = np.asarray(coefficients, dtype=np.float64).reshape(-1)
     until = float(until)
     if not (c.size >= 1 and np.all(np.isfinite(c))):
@@ -94,11 +99,12 @@ def polynomial_displacement(coefficients, until) -> MotionCurve:
                          "allowed > 0")
     scaled = c * until ** np.arange(c.size)
     p = np.polynomial.Polynomial(c)
-    u1, v1 = float(p(until)), float(p.deriv()(until))
+    u1, v1 = float(p(until)), float(p.deriv()(until)) if after == "velocity" else 0.0
     return MotionCurve(t0=[0.0, until], T=[until, 1.0],
                        coef=np.array([np.pad(scaled, (0, MAX_DEGREE + 1 - c.size)),
                                       np.pad([u1, v1], (0, MAX_DEGREE - 1))]),
-                       kind="polynomial", source={"coefficients": c.tolist(), "until": until})
+                       kind="polynomial", source={"coefficients": c.tolist(), "until": until,
+                                                  "after": after})
 
 
 def _check_table(t, y, what):

@@ -104,6 +104,10 @@ MAX_STRAIN_INCREMENT = 0.02
 NOMINAL_DT_AT_REST = 1e-12
 """Step [s] passed to rate-dependent materials by the initial force pass (dt = 0)."""
 DT_VANISHED = 1e-30
+SHEAR_ROUNDOFF = 1e-12
+"""|F12|, |F21| below this are set to 0 (a uniaxial motion computes them as +-1e-14 from
+the different summation orders at its nodes; at 0 the material points take their
+diagonal paths, as in the 1D solver, ~2x cheaper for the porous specimen)."""
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -123,6 +127,9 @@ def _begin(e, x, mesh):
     n2 = conn[e, 2]
     n3 = conn[e, 3]
     F11, F12, F21, F22 = center_deformation(mesh.b0, e, x, n0, n1, n2, n3)
+    if abs(F12) < SHEAR_ROUNDOFF and abs(F21) < SHEAR_ROUNDOFF:
+        F12 = 0.0  # round-off shear of a uniaxial motion: the materials' diagonal path
+        F21 = 0.0
     F33 = 1.0
     rc = 0.0
     ok = min_corner_cross(x, n0, n1, n2, n3) > 0.0

@@ -28,6 +28,7 @@ from macro.plane.kernels import (
     DT_WALL,
     MAX_STRAIN_INCREMENT,
     NOMINAL_DT_AT_REST,
+    SHEAR_ROUNDOFF,
     STATUS_DT_UNSTABLE,
     STATUS_DT_VANISHED,
     STATUS_INTERPENETRATION,
@@ -58,6 +59,8 @@ def element_pass(dt, nodes, mesh, bodies, elems, status):
     F[:, 3] = np.einsum("ei,ei->e", P4[..., 1], by)
     rc = P4[..., 0].mean(axis=1)
     F[:, 4] = rc / mesh.Rc if mesh.axisym else 1.0
+    snap = (np.abs(F[:, 1]) < SHEAR_ROUNDOFF) & (np.abs(F[:, 2]) < SHEAR_ROUNDOFF)
+    F[snap, 1:3] = 0.0
     if mesh.axisym:
         bad |= ~(rc > 0.0)
     if bad.any():

@@ -491,16 +491,17 @@ class PlaneSimulation:
         return self.scale * out
 
     def check_hourglass(self, limit=HOURGLASS_WARNING):
-        """RuntimeWarning (once per body) when a body's hourglass energy exceeds
-        ``limit`` x its internal energy."""
+        """RuntimeWarning (once per body) when the magnitude of a body's hourglass energy
+        exceeds ``limit`` x its internal energy (the hourglass stiffness follows the
+        current element shape, so its work is not a potential and can be negative)."""
         for k, b in enumerate(self.bodies):
             en = self.body_energies(k)
             if b.name in self._warned or en["internal"] <= 0.0:
                 continue
-            if en["hourglass"] > limit * en["internal"]:
+            if abs(en["hourglass"]) > limit * en["internal"]:
                 self._warned.add(b.name)
                 warnings.warn(f"body '{b.name}': hourglass energy {en['hourglass']:.3g} is "
-                              f"{en['hourglass'] / en['internal']:.1%} of its internal "
+                              f"{abs(en['hourglass']) / en['internal']:.1%} of its internal "
                               f"energy at t = {self.t:.6g} s (bound {limit:.0%}): refine the "
                               "mesh or raise hourglass", RuntimeWarning, stacklevel=2)
 
