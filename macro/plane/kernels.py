@@ -85,7 +85,8 @@ CL_DT_NEXT = 2
 CL_DT_USER = 3
 CL_SAFETY = 4
 CL_DT_STABLE = 5
-CLOCK_SIZE = 6
+CL_DT_FLOOR = 6  # a stable step below this stops the run (STATUS_DT_VANISHED) [s]
+CLOCK_SIZE = 7
 
 TL_CONTACT_WORK = 0  # work of contact and wall forces on the bodies [J/m or J/rad]
 TL_BOUNDARY_WORK = 1  # work of the reactions at prescribed components
@@ -104,6 +105,10 @@ MAX_STRAIN_INCREMENT = 0.02
 NOMINAL_DT_AT_REST = 1e-12
 """Step [s] passed to rate-dependent materials by the initial force pass (dt = 0)."""
 DT_VANISHED = 1e-30
+DT_COLLAPSE = 1e-4
+"""A stable step below DT_COLLAPSE x the initial stable step stops the run: an element is
+being crushed towards a pole of its material (e.g. Mie-Gruneisen at J = 1 - 1/s), and
+the steps would shrink without end instead of failing."""
 SHEAR_ROUNDOFF = 1e-12
 """|F12|, |F21| below this are set to 0 (a uniaxial motion computes them as +-1e-14 from
 the different summation orders at its nodes; at 0 the material points take their
@@ -523,6 +528,9 @@ def advance(clock, nodes, mesh, bodies, elems, contacts, walls, drives, tally, s
         t += dt
         steps += 1
         clock[CL_DT_STABLE] = dt_stable
+        if dt_stable < clock[CL_DT_FLOOR] and status[0] == STATUS_OK:
+            status[0] = STATUS_DT_VANISHED
+            break
         if dt_user > 0.0:
             if dt_user > dt_stable and status[0] == STATUS_OK:
                 status[0] = STATUS_DT_UNSTABLE

@@ -150,8 +150,8 @@ def read_mesh(path) -> QuadMesh:
 
     Only ``quad`` cells become elements (ValueError if there are none or if triangles are
     mixed in); a third coordinate must be 0; clockwise quads are reordered. Node sets:
-    meshio ``point_sets`` and, for every ``cell_sets`` entry over ``line`` cells (gmsh
-    physical lines), the nodes of those lines."""
+    meshio ``point_sets``, the nodes of the ``line`` cells of every ``cell_sets`` entry,
+    and of every named gmsh physical line (``field_data`` + ``gmsh:physical``)."""
     import meshio
 
     p = Path(path)
@@ -186,6 +186,15 @@ def read_mesh(path) -> QuadMesh:
         for cb, sel in zip(m.cells, blocks, strict=False):
             if cb.type == "line" and sel is not None and len(sel):
                 nodes.append(cb.data[np.asarray(sel, dtype=np.int64)].ravel())
+        if nodes:
+            idx = remap[np.concatenate(nodes)]
+            sets[name] = idx[idx >= 0]
+    physical = m.cell_data.get("gmsh:physical")  # gmsh physical lines with names
+    for name, (tag, dim) in getattr(m, "field_data", {}).items():
+        if int(dim) != 1 or physical is None or name in sets:
+            continue
+        nodes = [cb.data[np.asarray(tags) == tag].ravel()
+                 for cb, tags in zip(m.cells, physical, strict=True) if cb.type == "line"]
         if nodes:
             idx = remap[np.concatenate(nodes)]
             sets[name] = idx[idx >= 0]

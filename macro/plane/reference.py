@@ -15,6 +15,7 @@ from macro.material.point import material_update_reference
 from macro.plane.boundary import curve_eval_py
 from macro.plane.contact import XI_TOL
 from macro.plane.kernels import (
+    CL_DT_FLOOR,
     CL_DT_NEXT,
     CL_DT_STABLE,
     CL_DT_USER,
@@ -311,6 +312,9 @@ def advance(clock, nodes, mesh, bodies, elems, contacts, walls, drives, tally, s
         t += dt
         steps += 1
         clock[CL_DT_STABLE] = dt_stable
+        if dt_stable < clock[CL_DT_FLOOR] and status[0] == STATUS_OK:
+            status[0] = STATUS_DT_VANISHED
+            break
         if dt_user > 0.0:
             if dt_user > dt_stable and status[0] == STATUS_OK:
                 status[0] = STATUS_DT_UNSTABLE

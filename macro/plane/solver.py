@@ -25,6 +25,7 @@ from macro.plane.boundary import COMPONENTS, Drive, Fix, Wall
 from macro.plane.contact import PENALTY_SCALE, Contact, Contacts, Walls
 from macro.plane.element import element_geometry
 from macro.plane.kernels import (
+    CL_DT_FLOOR,
     CL_DT_NEXT,
     CL_DT_STABLE,
     CL_DT_USER,
@@ -32,6 +33,7 @@ from macro.plane.kernels import (
     CL_T,
     CL_T_STOP,
     CLOCK_SIZE,
+    DT_COLLAPSE,
     DT_ELEMENT,
     DT_NAMES,
     MAX_STRAIN_INCREMENT,
@@ -365,7 +367,17 @@ class PlaneSimulation:
                 f"time step dt = {self.dt_user:.6g} s became unstable {when} (stable step "
                 f"{self.clock[CL_DT_STABLE]:.6g} s); use a smaller dt or leave it unset")
         if code == STATUS_DT_VANISHED:
-            raise FloatingPointError(f"time step vanished {when}")
+            cause = ""
+            if int(self.status[2]) == DT_ELEMENT and int(self.status[3]) >= 0:
+                e = int(self.status[3])
+                F = self.elements.F[e]
+                J = (F[0] * F[3] - F[1] * F[2]) * F[4]
+                cause = (f", set by {self.time_step_limiter()} (J = {J:.3g}: it is being "
+                         f"crushed towards a limit of its material){self._cause(e)}")
+            raise FloatingPointError(
+                f"time step collapsed to {self.clock[CL_DT_STABLE]:.3g} s, below "
+                f"{DT_COLLAPSE:g} of the initial stable step {self.dt_stable:.3g} s, "
+                f"{when}{cause}")
         if code == STATUS_INTERPENETRATION:
             c = self.contacts[e]
             raise FloatingPointError(
@@ -386,6 +398,7 @@ class PlaneSimulation:
         c = self.clock
         c[CL_T], c[CL_T_STOP], c[CL_DT_NEXT] = self.t, float(t_stop), self.dt_next
         c[CL_DT_USER], c[CL_SAFETY] = self.dt_user, self.dt_safety
+        c[CL_DT_FLOOR] = DT_COLLAPSE * self.dt_stable
         steps = self._advance(c, *self._containers(), self.drive_table, self.tally,
                               self.status)
         self.steps += int(steps)
