@@ -1,0 +1,19 @@
+"""examples/sleeve_study.py: a rigid frictionless bore makes the axisymmetric specimen
+uniaxial, so the 2D gas gun (projectile, deformable plunger, specimen in the bore) gives
+the 1D model's plunger displacement at beta_c = 0 (coarse meshes, 100 us)."""
+
+import pytest
+
+from tests.examples.test_examples import load
+
+
+def test_rigid_frictionless_bore_gives_the_1d_uniaxial_plunger_displacement():
+    ratio = load("sleeve_study.py").main(quick=True)
+    assert ratio == pytest.approx(1.0, abs=0.02)
+
+
+def test_equivalent_beta_c_interpolates_the_scan():
+    mod = load("sleeve_study.py")
+    assert mod.equivalent_beta_c(6.5e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) == pytest.approx(0.25)
+    assert mod.equivalent_beta_c(5.97e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) == 0.0  # mesh error
+    assert mod.equivalent_beta_c(8e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) != 0.25  # NaN outside
