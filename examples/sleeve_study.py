@@ -97,15 +97,22 @@ def run_case(text):
                                       mesh.X[mesh.conn].mean(axis=1)[:, 0].max()))
     out = {"t": [], "u": [], "porosity": [], "lateral": [], "sleeve_ep": []}
     t_end = parse_scene(text).run["t_end"]
+    failure = ""
     for t in np.arange(1e-6, t_end + 1e-12, 1e-6):
-        sim.advance_to(t)
+        try:
+            sim.advance_to(t)
+        except FloatingPointError as exc:  # keep the history so far, say where it stopped
+            failure = str(exc)
+            break
         out["t"].append(sim.t)
         out["u"].append(-float(np.mean(sim.nodes.x[top, 1] - sim.X[top, 1])))
         out["porosity"].append(float(np.mean(sim.field(k, "porosity"))))
         out["lateral"].append(float(np.mean(sim.field(k, "stress_xx")[outer])))
         out["sleeve_ep"].append(float(sim.field(names.index("sleeve"), "plastic_strain").max())
                                 if "sleeve" in names else 0.0)
-    return {key: np.array(v) for key, v in out.items()}
+    hist = {key: np.array(v) for key, v in out.items()}
+    hist["failure"] = failure
+    return hist
 
 
 def one_d_plunger(beta_c=0.0, mesh=QUICK, t_end=150e-6, velocity=130.0):
@@ -168,9 +175,12 @@ def study(folder, mesh=FULL):
     rows, runs = [], {}
     for label, wall, mu in cases:
         r = run_case(sleeve_scene_text(wall, mu, mesh))
+        print(f"{label}: u_max {1e3 * r['u'].max():.3f} mm {r['failure']}", flush=True)
         runs[label] = r
         kmax = int(np.argmax(r["u"]))
-        rows.append({"case": label, "u_max_mm": 1e3 * r["u"].max(),
+        rows.append({"case": label + (f" (stopped at {r['t'][-1] * 1e6:.0f} us: "
+                                      "element folded)" if r["failure"] else ""),
+                     "u_max_mm": 1e3 * r["u"].max(),
                      "porosity_end": r["porosity"][-1],
                      "lateral_MPa": -1e-6 * r["lateral"][kmax],
                      "sleeve_ep": r["sleeve_ep"].max(),
@@ -200,6 +210,8 @@ def _figure(path, runs, betas, scan):
         ax[0].plot(t, r["u"] * 1e3, label=label)
         ax[1].plot(t, r["porosity"], label=label)
         ax[2].plot(t, -r["lateral"] / 1e6, label=label)
+        if r["failure"]:
+            ax[0].plot(t[-1], r["u"][-1] * 1e3, "kx")
     for b, (_, (t, u)) in zip(betas, scan, strict=True):
         if b in (0.0, 0.3, 0.5):
             ax[0].plot(t * 1e6, u * 1e3, "k:", lw=0.8)

@@ -44,7 +44,6 @@ from macro.plane.contact import contact_pass, wall_pass
 from macro.plane.element import (
     center_deformation,
     current_gram,
-    damped_step,
     first_piola,
     hourglass_mode,
     min_corner_cross,
@@ -163,10 +162,11 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
     Pe = elems.P
     axisym = mesh.axisym
     det2 = F11 * F22 - F12 * F21
-    i11 = F22 / det2
-    i12 = -F12 / det2
-    i21 = -F21 / det2
-    i22 = F11 / det2
+    inv_det = 1.0 / det2
+    i11 = F22 * inv_det
+    i12 = -F12 * inv_det
+    i21 = -F21 * inv_det
+    i22 = F11 * inv_det
     bb_in, smax2 = current_gram(mesh.G0, e, i11, i12, i21, i22)
     bb = bb_in + 0.25 / (rc * rc) if axisym else bb_in
     h = 1.0 / math.sqrt(smax2)
@@ -176,11 +176,12 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
     Mv = 0.0
     rate = 0.0
     if dt > 0.0:
-        d11 = (F11 - Fe[e, 0]) / dt
-        d12 = (F12 - Fe[e, 1]) / dt
-        d21 = (F21 - Fe[e, 2]) / dt
-        d22 = (F22 - Fe[e, 3]) / dt
-        d33 = (F33 - Fe[e, 4]) / dt
+        inv_dt = 1.0 / dt
+        d11 = (F11 - Fe[e, 0]) * inv_dt
+        d12 = (F12 - Fe[e, 1]) * inv_dt
+        d21 = (F21 - Fe[e, 2]) * inv_dt
+        d22 = (F22 - Fe[e, 3]) * inv_dt
+        d33 = (F33 - Fe[e, 4]) * inv_dt
         rate = max(max(abs(d11), abs(d12)), max(abs(d21), abs(d22)))
         # L = Fdot F^-1 (in plane) and L33 = Fdot33 / F33
         L11 = d11 * i11 + d12 * i21
@@ -190,7 +191,7 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
         L33 = d33 / F33
         trD = L11 + L22 + L33
         eta = bodies.visc[b] * rho * c * h
-        t3 = trD / 3.0
+        t3 = trD * (1.0 / 3.0)
         s11 += 2.0 * eta * (L11 - t3)
         s22 += 2.0 * eta * (L22 - t3)
         s33 += 2.0 * eta * (L33 - t3)
@@ -203,10 +204,8 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
             s33 -= qb
             Mv += rho * h * (bodies.q1[b] * c - bodies.q2[b] * h * trD)
     P11, P12, P21, P22, P33 = first_piola(s11, s22, s33, s12, F11, F12, F21, F22, F33)
-    if not (math.isfinite(P11) and math.isfinite(P12) and math.isfinite(P21)
-            and math.isfinite(P22) and math.isfinite(P33) and math.isfinite(c)
-            and c > 0.0):
-        return False, 0.0, 0.0
+    if not (math.isfinite(P11 + P12 + P21 + P22 + P33 + c) and c > 0.0):
+        return False, 0.0, 0.0  # a NaN or inf in any of them makes the sum non-finite
     V0 = mesh.V0[e]
     if dt > 0.0:
         elems.work[e] += 0.5 * V0 * ((Pe[e, 0] + P11) * (F11 - Fe[e, 0])
@@ -238,9 +237,10 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
     Qy = kh * qy
     hg = elems.hg
     if dt > 0.0:
-        ch = bodies.hg_v[b] * rho * c * V0 * math.sqrt(bb_in)
-        Qx += ch * (qx - hg[e, 2]) / dt
-        Qy += ch * (qy - hg[e, 3]) / dt
+        if bodies.hg_v[b] > 0.0:
+            ch = bodies.hg_v[b] * rho * c * V0 * math.sqrt(bb_in) / dt
+            Qx += ch * (qx - hg[e, 2])
+            Qy += ch * (qy - hg[e, 3])
         elems.hg_work[e] += 0.5 * ((hg[e, 0] + Qx) * (qx - hg[e, 2])
                                    + (hg[e, 1] + Qy) * (qy - hg[e, 3]))
     hg[e, 0] = Qx
@@ -260,12 +260,13 @@ def _finish(dt, e, b, Fv, sv, nodes, mesh, bodies, elems):
     mr = mesh.mratio[e]
     gg = gam[e, 0] ** 2 + gam[e, 1] ** 2 + gam[e, 2] ** 2 + gam[e, 3] ** 2
     w2 = 4.0 * mr * (c * c * bb + kh * gg / (rho0 * V0))
-    zeta = math.sqrt(w2) * Mv / (2.0 * rho * c * c)
+    w = math.sqrt(w2)
+    zeta = w * Mv / (2.0 * rho * c * c)
     for k in range(4):
         n = conn[e, k]
         if w2 > om2[n]:
             om2[n] = w2
-    return True, damped_step(w2, zeta), rate
+    return True, 2.0 / w * (math.sqrt(1.0 + zeta * zeta) - zeta), rate
 
 
 # One loop per material kind: the update of that kind called directly. A loop over the

@@ -1,0 +1,63 @@
+"""`rve impact` of 2D scenes (coupling/impact_plane.py): results, XDMF and maps, the
+2D-only options, and `--rve` on a porous 2D body."""
+
+from pathlib import Path
+
+from coupling.cli import main
+from macro.plane.results import read_plane_results
+
+POROUS = """
+[run]
+geometry = "axisymmetric"
+t_end = 4e-6
+output_interval = 1e-6
+
+[[body]]
+name = "specimen"
+material = "nial_30_70"
+origin = [0.0, 0.0]
+size = [0.003, 0.006]
+elements = [2, 6]
+record = ["pressure", "porosity"]
+
+[[boundary]]
+nodes = "specimen.bottom"
+fix = "y"
+
+[[wall]]
+name = "bore"
+nodes = ["specimen.right"]
+point = [0.003, 0.0]
+normal = [-1.0, 0.0]
+
+[[boundary]]
+nodes = "specimen.top"
+component = "y"
+velocity = -150.0
+"""
+
+
+def test_impact_runs_a_2d_scene_with_xdmf_and_maps(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text(POROUS)
+    out = tmp_path / "run.h5"
+    rc = main(["impact", str(scene), "--out", str(out), "--plots", str(tmp_path / "maps")])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "axisymmetric" in text and "step set by" in text and "run.xdmf" in text
+    res = read_plane_results(out)
+    assert res.complete and res.bodies["specimen"].fields["porosity"].shape == (5, 12)
+    assert Path(tmp_path / "run.xdmf").is_file()
+    assert {p.name for p in (tmp_path / "maps").iterdir()} == {"map_porosity.png",
+                                                               "map_pressure.png"}
+
+
+def test_impact_2d_takes_rve_and_refuses_the_1d_options(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text(POROUS)
+    rc = main(["impact", str(scene), "--rve", "ch_full", "--out", str(tmp_path / "a.h5")])
+    assert rc == 0
+    assert read_plane_results(tmp_path / "a.h5").law["specimen"]["rve"] == "ch_full"
+    rc = main(["impact", str(scene), "--beta-c", "0.3", "--out", str(tmp_path / "b.h5")])
+    assert rc == 2
+    assert "--beta-c applies to 1D scenes" in capsys.readouterr().err
