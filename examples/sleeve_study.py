@@ -169,7 +169,7 @@ def study(folder, mesh=FULL):
              ("rigid bore, mu = 0.3", None, 0.3), ("steel 8 mm, mu = 0", 8e-3, 0.0),
              ("steel 4 mm, mu = 0", 4e-3, 0.0), ("steel 2 mm, mu = 0", 2e-3, 0.0),
              ("steel 4 mm, mu = 0.1", 4e-3, 0.1), ("steel 4 mm, mu = 0.3", 4e-3, 0.3)]
-    betas = np.array([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    betas = np.round(np.arange(0.0, 0.85, 0.1), 2)
     scan = [one_d_plunger(b, mesh) for b in betas]
     u_beta = np.array([s[0] for s in scan])
     rows, runs = [], {}
@@ -188,8 +188,14 @@ def study(folder, mesh=FULL):
     _figure(folder / "sleeve_study.png", runs, betas, scan)
     lines = ["| case | plunger max [mm] | porosity at 150 us | lateral stress at max [MPa] | "
              "sleeve plastic strain | equivalent 1D beta_c |", "| --- | --- | --- | --- | --- | --- |"]
+    def beta_text(r):
+        if not math.isnan(r["beta_c"]):
+            return f"{r['beta_c']:.3f}"
+        return ("stiffer than beta_c = 0" if r["u_max_mm"] < 1e3 * u_beta[0]
+                else f"> {betas[-1]:.1f}")
+
     lines += [f"| {r['case']} | {r['u_max_mm']:.3f} | {r['porosity_end']:.4f} | "
-              f"{r['lateral_MPa']:.0f} | {r['sleeve_ep']:.3f} | {r['beta_c']:.3f} |"
+              f"{r['lateral_MPa']:.0f} | {r['sleeve_ep']:.3f} | {beta_text(r)} |"
               for r in rows]
     lines.append("")
     lines.append("1D scan: " + ", ".join(f"beta_c {b:.1f}: {u * 1e3:.3f} mm"

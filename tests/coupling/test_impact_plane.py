@@ -61,3 +61,27 @@ def test_impact_2d_takes_rve_and_refuses_the_1d_options(tmp_path, capsys):
     rc = main(["impact", str(scene), "--beta-c", "0.3", "--out", str(tmp_path / "b.h5")])
     assert rc == 2
     assert "--beta-c applies to 1D scenes" in capsys.readouterr().err
+
+
+def test_impact_2d_runs_a_learned_law_file(tmp_path, capsys):
+    """A Chebyshev fit of the closed-form BCC curve (a learned law, kind 3) as the RVE
+    law of the 2D specimen through --rve: the run compacts and records the law file."""
+    import numpy as np
+
+    from coupling.fit import fit_law
+    from coupling.laws import ALPHA0_BCC
+    from micro.closed_form import lattice_pressure_closed_form
+    from micro.contact import SimilarityLaw
+
+    a = np.linspace(1.0, ALPHA0_BCC, 60)
+    p = lattice_pressure_closed_form("bcc", SimilarityLaw(530e6, 3.0), 1e-4, a)
+    law, _ = fit_law(a, p, kind="chebyshev", order=8, alpha0=ALPHA0_BCC, m=3.0)
+    path = tmp_path / "bcc.json"
+    law.save(path)
+    scene = tmp_path / "s.toml"
+    scene.write_text(POROUS.replace("velocity = -150.0", "velocity = -300.0"))
+    rc = main(["impact", str(scene), "--rve", str(path), "--out", str(tmp_path / "l.h5")])
+    assert rc == 0
+    res = read_plane_results(tmp_path / "l.h5")
+    assert res.law["specimen"]["file"] == str(path)
+    assert res.bodies["specimen"].fields["porosity"][-1].min() < 0.29
