@@ -39,8 +39,13 @@ def _two_d(one_d_path, ny, tmp_path):
 
 def test_2d_with_rollers_and_the_same_piston_converges_to_the_1d_solution(one_d, tmp_path):
     r1 = read_results(one_d)
-    rows = [compare_profiles(r1, _two_d(one_d, ny, tmp_path), times=(52e-6,))[0]
-            for ny in (10, 20, 40)]
+    runs = [_two_d(one_d, ny, tmp_path) for ny in (10, 20, 40)]
+    rows = [compare_profiles(r1, r2, times=(52e-6,))[0] for r2 in runs]
+    for r2 in runs:  # the paper case's energy claims: balance within 1 %, hourglass < 1 %
+        e = r2.energy
+        scale = e["kinetic"][0] + np.abs(e["boundary_work"]).max()
+        assert np.max(np.abs(e["total"] - e["total"][0])) < 0.01 * scale
+        assert np.max(np.abs(e["hourglass"])) < 0.01 * e["internal"][-1]
     p = np.array([r["pressure_rms"] for r in rows])
     phi = np.array([r["porosity_rms"] for r in rows])
     assert rows[0]["porosity_1d_mean"] < 0.2  # compaction under way at 52 us
