@@ -85,11 +85,13 @@ def paper_case():
     from macro.plane.build import build_plane_simulation
     from macro.scene import packaged_scene_text, parse_scene
 
-    c0 = time.process_time()
     one_d = {}
     scene = parse_scene(packaged_scene_text("paper_quasi3d"))
-    sim, _ = build_plane_simulation(scene, one_d=one_d)
+    build_plane_simulation(scene, one_d=one_d)  # compiles the 1D kernels, fills one_d
+    c0 = time.process_time()
+    sim, _ = build_plane_simulation(scene, one_d={})  # the 1D paper run again, timed
     c1d = time.process_time() - c0
+    sim, _ = build_plane_simulation(scene, one_d=one_d)
     sim.advance_to(1e-8)
     c0 = time.process_time()
     sim.run(scene.run["t_end"], scene.run["output_interval"])
@@ -119,7 +121,8 @@ def main(argv=None):
         e = sim.energies()
         print(f"quasi-3D case: {sim.mesh.conn.shape[0]} elements, {sim.steps} steps, CPU "
               f"{cpu:.2f} s (2D), {1e9 * cpu / (sim.steps * sim.mesh.conn.shape[0]):.0f} ns "
-              f"per element-step; its 1D piston run {c1d:.2f} s; step set by "
+              f"per element-step; the 1D paper run (its piston) {c1d:.2f} s, ratio "
+              f"{cpu / c1d:.1f}; step set by "
               f"{sim.time_step_limiter()}; hourglass / internal "
               f"{abs(e['hourglass']) / e['internal']:.1e} (load {load()})")
     return 0
