@@ -163,6 +163,8 @@ def _entries(n: dict) -> list[dict]:
                                                      strict=True))
              + "; final porosity " + ", ".join(f"{p:.3f}" for p in f27["final_porosity"]) + ".",
         verdict="shown."))
+    if n.get("quasi3d"):
+        out.append(_quasi3d_entry(n["quasi3d"]))
     f31 = F["31"]
     share = [p / t if t > 0 else float("nan") for p, t in zip(f31["dT_plastic_K"], f31["dT_K"],
                                                               strict=True)]
@@ -292,6 +294,28 @@ def _entries(n: dict) -> list[dict]:
              f"{p27:.0f} MPa (beta_c = 0).",
         verdict=_yes(p41 < p27) + "."))
     return out
+
+
+def _quasi3d_entry(q: dict) -> dict:
+    """Figs. 28-30 from the summary of ``coupling.commands.paper.quasi3d_stage``."""
+    def diffs(rows):
+        return "; ".join(f"{1e6 * r['time']:.0f} us: pressure rms {r['pressure_rms']:.1%} of "
+                         f"the 1D peak, porosity rms {r['porosity_rms']:.4f}" for r in rows)
+
+    run = q["paper_run"]
+    el = q["key"]["elements"]
+    return dict(
+        id="28-30", title="quasi-3D check: 1D vs 2D plane-strain profiles at 28, 52, 64 us",
+        images=[f"quasi3d/{f}" for f in q["figure_files"]],
+        paper="With a piston fitted to the 1D plunger displacement (6th-degree polynomial, "
+              "Fig. 29a) the quasi-3D model reproduces the 1D pressure and porosity profiles "
+              "at 28, 52, 64 us; the minor differences come from its coarser mesh and the "
+              "curve-fitting error (Fig. 29b-d); Fig. 30 shows the maps.",
+        ours=f"2D: {el[0]} x {el[1]} Q4 elements (plane strain, rollers), {run['steps']} steps, "
+             f"energy balance {run['energy_drift']:.1e}, hourglass / internal "
+             f"{run['hourglass_over_internal']:.1e}. Fitted piston: " + diffs(q["paper_piston"])
+             + ". Same piston (the 1D plunger history): " + diffs(q["same_piston"]) + ".",
+        verdict=_yes(bool(q["passed"])) + ": " + q["verdict"] + ".")
 
 
 def report_text(numbers: dict, table=None) -> str:

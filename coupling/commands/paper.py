@@ -16,12 +16,19 @@ Stages (each prints one line; the impact runs show a progress bar on a terminal)
    (Figs. 37-41).
 4. Figures (``coupling.plots.fig_NN``, ``coupling.plots_compare`` for the law overlays)
    into ``DIR/figures``, their numbers into ``DIR/numbers.json``.
-5. ``DIR/report.md`` (``coupling.report``): each figure beside the paper's statement and
+5. The quasi-3D check (Section 4.2, Figs. 28-30; ``coupling.quasi3d.run_quasi3d``): the
+   2D plane-strain specimen driven by the 6th-degree fit of the 1D plunger displacement at
+   130 m/s (the CH run of stage 3) and, as a control, by the 1D plunger history itself;
+   the 1D and 2D profiles at 28, 52, 64 us, their differences and a verdict; into
+   ``DIR/quasi3d`` (reused when ``DIR/quasi3d/summary.json`` names the same 1D run and
+   2D configuration).
+6. ``DIR/report.md`` (``coupling.report``): each figure beside the paper's statement and
    our number; the timings of every stage.
 
 ``--quick``: coarse meshes (projectile/plunger/specimen 32/8/16 elements), 100 us, two
 velocities (52, 130 m/s; a figure of another velocity uses the nearest), fewer
-sigma_0/beta_c variants, one process; for tests and a first look.
+sigma_0/beta_c variants, one process, a 2 x 16 quasi-3D mesh to 100 us (full: 40 x 80 to
+150 us); for tests and a first look.
 """
 
 from __future__ import annotations
@@ -50,6 +57,7 @@ class PaperConfig:
     lammps_check: bool = True
     t_end: float | None = None
     name: str = "full"
+    quasi3d_elements: tuple = (40, 80)
 
     def nearest(self, v) -> float:
         """The run velocity closest to ``v`` (quick mode lacks some of the paper's)."""
@@ -59,7 +67,8 @@ class PaperConfig:
 FULL = PaperConfig()
 QUICK = PaperConfig(velocities=(52.0, 130.0), sigma0s=(90e6, 120e6),
                     betas=(0.0, 0.375), elements=(32, 8, 16), hugoniot_points=60,
-                    lammps_check=False, t_end=100e-6, name="quick")
+                    lammps_check=False, t_end=100e-6, name="quick",
+                    quasi3d_elements=(2, 16))
 
 
 def add_arguments(parser):
@@ -266,6 +275,33 @@ def figures_stage(cfg, runs: dict, out: Path) -> dict:
     return n
 
 
+def quasi3d_stage(cfg, one_d_result, out: Path, resolver=None) -> dict:
+    """Figs. 28-30: the quasi-3D check (``coupling.quasi3d.run_quasi3d``) on the 1D result
+    ``one_d_result`` (the CH run at 130 m/s) into ``DIR/quasi3d``; reused from
+    ``DIR/quasi3d/summary.json`` when that names the same 1D result and 2D configuration
+    and its figures exist. Returns the summary (JSON-ready) with "cached" and "wall_s"."""
+    from coupling.quasi3d import run_quasi3d
+
+    t0 = time.perf_counter()
+    folder = out / "quasi3d"
+    t_end = cfg.t_end if cfg.t_end is not None else 150e-6
+    key = {"one_d_result": str(Path(one_d_result).resolve()), "t_end": t_end,
+           "elements": list(cfg.quasi3d_elements)}
+    cache = folder / "summary.json"
+    if cache.is_file():
+        s = json.loads(cache.read_text())
+        if s.get("key") == key and all((folder / f).is_file() for f in s.get("figure_files", [])):
+            s.update(cached=True, wall_s=time.perf_counter() - t0)
+            return s
+    s = jsonable(run_quasi3d(folder, one_d_result=one_d_result, t_end=t_end,
+                             elements=cfg.quasi3d_elements, law_resolver=resolver))
+    s["figure_files"] = [Path(p).name for p in s.pop("figures")]
+    s["key"] = key
+    cache.write_text(json.dumps(s, indent=1, allow_nan=False) + "\n")
+    s.update(cached=False, wall_s=time.perf_counter() - t0)
+    return s
+
+
 def outcome_rows(cfg, paths: dict) -> list:
     """coupling.workflows.run_outcomes of every run, with its configuration."""
     from coupling.workflows import run_outcomes
@@ -292,6 +328,8 @@ def jsonable(obj):
         return x if math.isfinite(x) else None
     if isinstance(obj, np.integer):
         return int(obj)
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
     return obj
 
 
@@ -314,12 +352,12 @@ def run(args) -> int:
 
     hug = hugoniot_stage(cfg, out)
     timings["hugoniot"] = hug["wall_s"]
-    _say(f"[1/5] EOS and crush curve (Figs. 5-6, 17): p_crit = {hug['p_crit_MPa']:.1f} MPa "
+    _say(f"[1/6] EOS and crush curve (Figs. 5-6, 17): p_crit = {hug['p_crit_MPa']:.1f} MPa "
          f"({hug['wall_s']:.1f} s)")
 
     law = bcc_law_stage(cfg, out, use_lammps=cfg.lammps_check and not args.no_lammps)
     timings["bcc_law"] = law["wall_s"]
-    _say(f"[2/5] BCC law: {law['kind']}, p(alpha = 1) = {law['p_full_compaction_MPa']:.0f} MPa"
+    _say(f"[2/6] BCC law: {law['kind']}, p(alpha = 1) = {law['p_full_compaction_MPa']:.0f} MPa"
          f", DEM vs closed form {law['dem_vs_closed_form_max_rel']:.1e}"
          f"{' (cached)' if law['cached'] else ''} ({law['wall_s']:.1f} s)")
 
@@ -332,20 +370,25 @@ def run(args) -> int:
     resolver = make_resolver(out / "laws")
     n_cached = sum(is_complete(cached_path(s, out / "runs", resolver)) for s in plan.values())
     t0 = time.perf_counter()
-    _say(f"[3/5] impact runs: {len(plan)} ({n_cached} cached) ...")
+    _say(f"[3/6] impact runs: {len(plan)} ({n_cached} cached) ...")
     with progress(total=len(plan), desc="impact runs", unit="run") as bar:
         # all cached: no worker pool to spawn (each worker would load numba caches)
         workers = 1 if n_cached == len(plan) else min(args.workers, len(plan) - n_cached)
         paths = run_scenes(list(plan.values()), out / "runs", workers=workers,
                            cache_dir=out / "laws", progress=bar)
     timings["impact_runs"] = time.perf_counter() - t0
-    _say(f"[3/5] impact runs done ({timings['impact_runs']:.1f} s)")
+    _say(f"[3/6] impact runs done ({timings['impact_runs']:.1f} s)")
     by_key = dict(zip(plan, paths, strict=True))
     runs = {k: read_results(p) for k, p in by_key.items()}
 
     figs = figures_stage(cfg, runs, out)
     timings["figures"] = figs.pop("wall_s")
-    _say(f"[4/5] figures into {out / 'figures'}/ ({timings['figures']:.1f} s)")
+    _say(f"[4/6] figures into {out / 'figures'}/ ({timings['figures']:.1f} s)")
+
+    q3 = quasi3d_stage(cfg, by_key[("ch", 0.0, cfg.nearest(130.0), 90e6)], out, resolver)
+    timings["quasi3d"] = q3["wall_s"]
+    _say(f"[5/6] quasi-3D check (Figs. 28-30): {q3['verdict'].split(' (')[0]}"
+         f"{' (cached)' if q3['cached'] else ''} ({q3['wall_s']:.1f} s)")
 
     rows = outcome_rows(cfg, by_key)
     table = ComparisonTable(rows=tuple(rows), laws={}, out_dir=str(out))
@@ -365,10 +408,10 @@ def run(args) -> int:
                                     "workers": args.workers, "runs": len(plan),
                                     "runs_cached_at_start": n_cached},
                          "hugoniot": hug, "bcc_law": law, "figures": figs,
-                         "runs": rows, "timings_s": timings})
+                         "runs": rows, "quasi3d": q3, "timings_s": timings})
     (out / "numbers.json").write_text(json.dumps(numbers, indent=1, allow_nan=False) + "\n")
     report = write_report(out, numbers, table)
     total = time.perf_counter() - wall0
-    _say(f"[5/5] report {report} (total {total:.1f} s)")
+    _say(f"[6/6] report {report} (total {total:.1f} s)")
     print(f"rve paper: total wall time {total:.1f} s", file=sys.stderr)
     return 0
