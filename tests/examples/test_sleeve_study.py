@@ -17,3 +17,14 @@ def test_equivalent_beta_c_interpolates_the_scan():
     assert mod.equivalent_beta_c(6.5e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) == pytest.approx(0.25)
     assert mod.equivalent_beta_c(5.97e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) == 0.0  # mesh error
     assert mod.equivalent_beta_c(8e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) != 0.25  # NaN outside
+
+
+def test_packaged_sleeve_scene_is_the_example_4mm_frictionless_case():
+    from macro.plane.scene import plane_scene_to_toml
+    from macro.scene import packaged_scene_text, parse_scene
+
+    mod = load("sleeve_study.py")
+    packaged = parse_scene(packaged_scene_text("sleeve"))
+    example = parse_scene(mod.sleeve_scene_text(0.004, 0.0, mod.FULL))
+    assert packaged.geometry == "axisymmetric"
+    assert plane_scene_to_toml(packaged) == plane_scene_to_toml(example)
