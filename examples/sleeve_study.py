@@ -43,7 +43,11 @@ FULL = {"radial": 6, "specimen": 60, "plunger": 32, "projectile": 80, "sleeve_ra
 def sleeve_scene_text(wall=None, friction=0.0, mesh=QUICK, t_end=150e-6, velocity=130.0):
     """TOML of the sleeve scene: ``wall`` the sleeve's wall thickness [m] (None: a rigid
     bore), ``friction`` mu between the specimen and the bore (the plunger slides without
-    friction), ``mesh`` element counts."""
+    friction), ``mesh`` element counts. With a sleeve the plunger-specimen contact is
+    two-pass (each face is slave once): the yielding sleeve opens a gap beside the plunger
+    into which the specimen's outer corner rises, its nodes leave the plunger's bottom
+    face, and with one pass the plunger's corner then sank unchecked into the specimen
+    and the run gained 36 % energy between 80 and 100 us (4 mm sleeve, full meshes)."""
     R, nr = R_SPECIMEN, mesh["radial"]
     z_pl, z_pr = L_SPECIMEN, L_SPECIMEN + L_PLUNGER
     lines = [f'[run]\ngeometry = "axisymmetric"\nt_end = {t_end!r}\noutput_interval = 1e-6\n',
@@ -69,6 +73,9 @@ def sleeve_scene_text(wall=None, friction=0.0, mesh=QUICK, t_end=150e-6, velocit
                  f'stiffness = {PENALTY!r}\n')
     lines.append(f'[[contact]]\nslave = "specimen.top"\nmaster = "plunger.bottom"\n'
                  f'stiffness = {PENALTY!r}\n')
+    if wall is not None:  # second pass: the plunger's corner on the specimen's face
+        lines.append(f'[[contact]]\nslave = "plunger.bottom"\nmaster = "specimen.top"\n'
+                     f'stiffness = {PENALTY!r}\n')
     for part, mu in (("specimen", friction), ("plunger", 0.0)):
         if wall is None:
             lines.append(f'[[wall]]\nname = "bore_{part}"\nnodes = ["{part}.right"]\n'
@@ -84,7 +91,7 @@ def run_case(text):
     """Run one sleeve scene; returns its histories: time [s], plunger displacement (the
     specimen's impacted face, mean) [m], mean porosity, the lateral stress at the
     specimen's wall (outer column of elements, mean) [Pa], and the sleeve's largest
-    plastic strain."""
+    plastic strain, the energy balance (total / initial - 1)."""
     from macro.plane.build import build_plane_simulation
     from macro.scene import parse_scene
 
@@ -95,7 +102,8 @@ def run_case(text):
     mesh = sim.bodies[k].mesh
     outer = np.flatnonzero(np.isclose(mesh.X[mesh.conn].mean(axis=1)[:, 0],
                                       mesh.X[mesh.conn].mean(axis=1)[:, 0].max()))
-    out = {"t": [], "u": [], "porosity": [], "lateral": [], "sleeve_ep": []}
+    out = {"t": [], "u": [], "porosity": [], "lateral": [], "sleeve_ep": [], "energy": []}
+    e0 = sim.energies()["total"]  # the projectile's kinetic energy (no boundary work)
     t_end = parse_scene(text).run["t_end"]
     failure = ""
     for t in np.arange(1e-6, t_end + 1e-12, 1e-6):
@@ -108,6 +116,7 @@ def run_case(text):
         out["u"].append(-float(np.mean(sim.nodes.x[top, 1] - sim.X[top, 1])))
         out["porosity"].append(float(np.mean(sim.field(k, "porosity"))))
         out["lateral"].append(float(np.mean(sim.field(k, "stress_xx")[outer])))
+        out["energy"].append(sim.energies()["total"] / e0 - 1.0)
         out["sleeve_ep"].append(float(sim.field(names.index("sleeve"), "plastic_strain").max())
                                 if "sleeve" in names else 0.0)
     hist = {key: np.array(v) for key, v in out.items()}
@@ -184,10 +193,12 @@ def study(folder, mesh=FULL):
                      "porosity_end": r["porosity"][-1],
                      "lateral_MPa": -1e-6 * r["lateral"][kmax],
                      "sleeve_ep": r["sleeve_ep"].max(),
-                     "beta_c": equivalent_beta_c(r["u"].max(), betas, u_beta)})
+                     "beta_c": equivalent_beta_c(r["u"].max(), betas, u_beta),
+                     "energy": float(np.max(np.abs(r["energy"])))})
     _figure(folder / "sleeve_study.png", runs, betas, scan)
     lines = ["| case | plunger max [mm] | porosity at 150 us | lateral stress at max [MPa] | "
-             "sleeve plastic strain | equivalent 1D beta_c |", "| --- | --- | --- | --- | --- | --- |"]
+             "sleeve plastic strain | equivalent 1D beta_c | energy balance |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     def beta_text(r):
         if not math.isnan(r["beta_c"]):
             return f"{r['beta_c']:.3f}"
@@ -195,7 +206,8 @@ def study(folder, mesh=FULL):
                 else f"> {betas[-1]:.1f}")
 
     lines += [f"| {r['case']} | {r['u_max_mm']:.3f} | {r['porosity_end']:.4f} | "
-              f"{r['lateral_MPa']:.0f} | {r['sleeve_ep']:.3f} | {beta_text(r)} |"
+              f"{r['lateral_MPa']:.0f} | {r['sleeve_ep']:.3f} | {beta_text(r)} | "
+              f"{r['energy']:.1e} |"
               for r in rows]
     lines.append("")
     lines.append("1D scan: " + ", ".join(f"beta_c {b:.1f}: {u * 1e3:.3f} mm"

@@ -12,6 +12,19 @@ def test_rigid_frictionless_bore_gives_the_1d_uniaxial_plunger_displacement():
     assert ratio == pytest.approx(1.0, abs=0.02)
 
 
+def test_a_yielding_sleeve_run_balances_energy():
+    """A 2 mm 4340 sleeve yields and opens a gap beside the plunger that the specimen's
+    corner rises into; the two-pass plunger-specimen contact keeps the energy balance
+    (one pass gained ~50 % of the impact energy on these meshes)."""
+    import numpy as np
+
+    mod = load("sleeve_study.py")
+    r = mod.run_case(mod.sleeve_scene_text(2e-3, 0.0, mod.QUICK))
+    assert r["failure"] == ""
+    assert r["sleeve_ep"].max() > 0.05  # the sleeve yields
+    assert np.max(np.abs(r["energy"])) < 0.01
+
+
 def test_equivalent_beta_c_interpolates_the_scan():
     mod = load("sleeve_study.py")
     assert mod.equivalent_beta_c(6.5e-3, [0.0, 0.5], [6.0e-3, 7.0e-3]) == pytest.approx(0.25)
