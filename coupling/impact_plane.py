@@ -9,6 +9,10 @@ import time
 
 import numpy as np
 
+ENERGY_WARNING = 0.01
+"""Largest |total energy - initial| as a fraction of the input (initial kinetic + largest
+boundary work) above which `rve impact` warns (the solver balances to ~1e-4)."""
+
 
 def run_plane_impact(scene, args) -> int:
     """Run the parsed 2D ``scene`` with the options of ``rve impact``; exit code."""
@@ -51,8 +55,13 @@ def run_plane_impact(scene, args) -> int:
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     res = read_plane_results(args.out)
     e = res.energy
-    drift = abs(e["total"][-1] - e["total"][0]) / max(e["kinetic"][0]
-                                                      + np.abs(e["boundary_work"]).max(), 1e-300)
+    dev = np.abs(e["total"] - e["total"][0])
+    drift = dev.max() / max(e["kinetic"][0] + np.abs(e["boundary_work"]).max(), 1e-300)
+    if drift > ENERGY_WARNING:
+        print(f"rve impact: warning: the energy balance is off by {drift:.1%} of the input "
+              f"(largest at t = {1e6 * res.time[int(np.argmax(dev))]:.1f} us): a contact that "
+              "lets nodes pass through (one pass at a corner: add the reverse pair) or a "
+              "penalty too soft for the impact", file=sys.stderr)
     parts = [f"{scene.geometry}", f"wall {wall:.2f} s (CPU {cpu:.2f} s)", f"{sim.steps} steps",
              f"step set by {sim.time_step_limiter()}", f"energy drift {drift:.2e}"]
     for b in res.bodies.values():

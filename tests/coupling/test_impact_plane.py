@@ -3,6 +3,8 @@
 
 from pathlib import Path
 
+import pytest
+
 from coupling.cli import main
 from macro.plane.results import read_plane_results
 
@@ -43,8 +45,10 @@ def test_impact_runs_a_2d_scene_with_xdmf_and_maps(tmp_path, capsys):
     out = tmp_path / "run.h5"
     rc = main(["impact", str(scene), "--out", str(out), "--plots", str(tmp_path / "maps")])
     assert rc == 0
-    text = capsys.readouterr().out
+    captured = capsys.readouterr()
+    text = captured.out
     assert "axisymmetric" in text and "step set by" in text and "run.xdmf" in text
+    assert "warning" not in captured.err  # balanced to ~1e-4
     res = read_plane_results(out)
     assert res.complete and res.bodies["specimen"].fields["porosity"].shape == (5, 12)
     assert Path(tmp_path / "run.xdmf").is_file()
@@ -85,3 +89,22 @@ def test_impact_2d_runs_a_learned_law_file(tmp_path, capsys):
     res = read_plane_results(tmp_path / "l.h5")
     assert res.law["specimen"]["file"] == str(path)
     assert res.bodies["specimen"].fields["porosity"][-1].min() < 0.29
+
+
+@pytest.mark.filterwarnings("ignore:body 'specimen'. hourglass energy")  # 2 radial elements
+def test_impact_2d_warns_when_a_contact_creates_energy(tmp_path, capsys):
+    """The sleeve example with its plunger-specimen contact reduced to one pass: the
+    specimen's corner leaves the plunger's face and the plunger's corner sinks into it,
+    gaining ~50 % of the impact energy (tests/examples/test_sleeve_study.py has the fix)."""
+    from tests.examples.test_examples import load
+
+    mod = load("sleeve_study.py")
+    text = mod.sleeve_scene_text(2e-3, 0.0, mod.QUICK)
+    reverse = (f'[[contact]]\nslave = "plunger.bottom"\nmaster = "specimen.top"\n'
+               f'stiffness = {mod.PENALTY!r}\n')
+    assert reverse in text
+    scene = tmp_path / "one_pass.toml"
+    scene.write_text(text.replace(reverse, ""))
+    assert main(["impact", str(scene), "--out", str(tmp_path / "r.h5")]) == 0
+    err = capsys.readouterr().err
+    assert "warning: the energy balance is off by" in err and "reverse pair" in err
