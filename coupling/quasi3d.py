@@ -26,7 +26,7 @@ def _run_1d(path):
     sim, laws = build_simulation(scene)
     cpu = time.process_time()
     with ResultsWriter(path, sim, scene_text=scene.text, law=laws) as w:
-        sim.run(scene.run["t_end"], scene.run["output_interval"], writer=w)
+        sim.run(scene.run.t_end, scene.run.output_interval, writer=w)
     return time.process_time() - cpu
 
 

@@ -127,14 +127,13 @@ def run_case(text):
 def one_d_plunger(beta_c=0.0, mesh=QUICK, t_end=150e-6, velocity=130.0):
     """Largest plunger displacement [m] of the 1D paper scene (same axial meshes) at
     lateral relaxation beta_c, and its history (t [s], u [m])."""
-    from macro.scene import build_simulation, paper_scene_text, parse_scene
+    from macro.scene import build_simulation, paper_scene
 
-    text = paper_scene_text(velocity=velocity, t_end=t_end, output_interval=1e-6,
-                            elements={"projectile": mesh["projectile"],
-                                      "plunger": mesh["plunger"],
-                                      "specimen": mesh["specimen"]},
-                            specimen={"beta_c": float(beta_c)})
-    sim, _ = build_simulation(parse_scene(text))
+    scene = paper_scene({f"body.{n}.elements": mesh[n]
+                         for n in ("projectile", "plunger", "specimen")},
+                        velocity=velocity, t_end=t_end, output_interval=1e-6,
+                        beta_c=float(beta_c))
+    sim, _ = build_simulation(scene)
     k = [b.name for b in sim.bodies].index("plunger")
     i = sim.node_offset[k + 1] - 1
     t, u = [], []

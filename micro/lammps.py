@@ -9,6 +9,7 @@ variable. :func:`lammps_executables` finds ``lmp`` and ``mpiexec`` for multi-ran
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import functools
 import importlib.util
 import math
@@ -292,27 +293,28 @@ def _box_schedule(packing, protocol) -> tuple[np.ndarray, np.ndarray, int]:
     """Cell edge lengths (k, 3) [m], their alphas (k,) and the number of loading points.
 
     Loading: ``protocol.alphas(alpha0)`` (alpha0 included), the targets of
-    :func:`micro.compress.compress`; unloading (if asked): alpha_min + j * d_alpha,
-    j = 1 .. 10 steps, d_alpha the loading step; the script stops at the first p <= 0.
-    Isotropic affine remap: L = L0 (alpha / alpha0)^(1/3).
+    :func:`micro.compress.compress`; unloading (if asked): ``protocol.unload_alphas``;
+    the script stops at the first p <= 0.
+    Affine remap by ``protocol.stretch``: L = L0 (alpha / alpha0)^(1/3) per edge
+    (hydrostatic), or L_axis = L0_axis alpha / alpha0 with the other edges fixed
+    (uniaxial; ``change_box`` then changes one edge only).
     """
     alpha0 = packing.alpha
     load = np.asarray(protocol.alphas(alpha0), dtype=np.float64)
     alphas = [load]
     if protocol.unload:
-        d_alpha = (alpha0 - protocol.alpha_min) / protocol.steps
-        alphas.append(protocol.alpha_min + d_alpha * np.arange(1, 10 * protocol.steps + 1))
+        alphas.append(protocol.unload_alphas(alpha0))
     alpha = np.concatenate(alphas)
-    lengths = packing.cell[None, :] * (alpha[:, None] / alpha0) ** (1.0 / 3.0)
+    lengths = packing.cell[None, :] * protocol.stretch(alpha0, alpha)
     lengths[0] = packing.cell
     # the alpha reported is that of the cell LAMMPS is given (identical up to round-off)
     alpha = np.prod(lengths, axis=1) / packing.solid_volume
     return lengths, alpha, len(load)
 
 
-def _pair_commands(law, packing, pair: str) -> list[str]:
+def _pair_commands(law, packing, pair: str, opts=None) -> list[str]:
     from micro.contact import KIND_HERTZ
-    from micro.lammps_script import granular_hertz_commands
+    from micro.lammps_script import granular_hertz_commands, granular_mdr_commands
 
     n_types = len(packing.material_names)
     if pair == "lepton":
@@ -333,25 +335,100 @@ def _pair_commands(law, packing, pair: str) -> list[str]:
                         else law.lammps_energy_expression(R, R, i, j))
                 cmds.append(f'pair_coeff {i + 1} {j + 1} "{expr}"')
         return cmds
-    if law.kind != KIND_HERTZ:
-        raise ValueError(f"pair = 'granular' needs a HertzLaw; got {type(law).__name__} "
-                         "(use pair = 'lepton')")
+    if law.kind != KIND_HERTZ and not getattr(law, "has_history", False):
+        raise ValueError(f"pair = 'granular' needs a HertzLaw or a law with history; got "
+                         f"{type(law).__name__} (use pair = 'lepton')")
     if n_types != 1 or len(np.atleast_1d(law.E)) != 1:
         raise ValueError(f"pair = 'granular' supports one material; got {n_types} "
                          "(use pair = 'lepton' for mixtures)")
-    return granular_hertz_commands(float(law.E), float(law.nu), damping=0.0)
+    if law.kind == KIND_HERTZ:
+        return granular_hertz_commands(float(law.E), float(law.nu), damping=0.0)
+    opts = LammpsOptions() if opts is None else opts
+    Y = float(np.atleast_1d(law.kappa)[0]) if opts.mdr_yield is None else opts.mdr_yield
+    return granular_mdr_commands(float(np.atleast_1d(law.E)[0]),
+                                 float(np.atleast_1d(law.nu)[0]), Y, opts.mdr_psi_b)
+
+
+@dataclass(frozen=True)
+class LammpsOptions:
+    """Knobs of the LAMMPS backend (:func:`compress_lammps`), validated on creation.
+
+    dmax_rel : ``min_modify dmax`` as a fraction of the smallest diameter, in (0, 0.5].
+    skin_rel : neighbour skin as a fraction of the mean diameter, in (0, 1].
+    max_retries : ``minimize`` (or damped chunk) repeats per point, integer >= 1.
+    density : [kg/m^3] particle density (masses: the pseudo-time of the relaxation).
+    damp_steps : steps per damped-dynamics chunk (pair = "granular"), integer >= 1.
+    minimizer : "fire" (default) or "cg".
+    table_points, table_style : N and interpolation ("linear" or "spline") of
+            ``pair_style table`` (pair = "table" only); N in TABLE_POINTS_RANGE.
+    mdr_yield : [Pa] yield stress Y of the MDR model (pair = "granular" with a law with
+            history); None: the law's kappa (docs/model/lammps.md, "MDR").
+    mdr_psi_b : MDR's bulk-response trigger psi_b in [0, 1] (free-area fraction).
+    ramp_steps : 0: each point's box by one ``change_box`` jump; N > 0: by ``fix deform``
+            over N time steps (incremental history models: MDR defaults to 500).
+    """
+
+    dmax_rel: float = 0.02
+    skin_rel: float = 0.1
+    max_retries: int = 20
+    density: float = 1000.0
+    damp_steps: int = 2000
+    minimizer: str = "fire"
+    table_points: int = TABLE_POINTS_DEFAULT
+    table_style: str = "spline"
+    mdr_yield: float | None = None
+    mdr_psi_b: float = 0.5
+    ramp_steps: int = 0
+
+    def __post_init__(self) -> None:
+        if self.mdr_yield is not None and not (math.isfinite(self.mdr_yield)
+                                               and self.mdr_yield > 0.0):
+            raise ValueError(f"mdr_yield = {self.mdr_yield} Pa is out of range; allowed > 0")
+        if not (0.0 <= self.mdr_psi_b <= 1.0):
+            raise ValueError(f"mdr_psi_b = {self.mdr_psi_b} is out of range; allowed 0..1")
+        if isinstance(self.ramp_steps, bool) or int(self.ramp_steps) != self.ramp_steps \
+                or self.ramp_steps < 0:
+            raise ValueError(f"ramp_steps = {self.ramp_steps} is out of range; allowed "
+                             "integer >= 0")
+        for name, lo, hi in (("dmax_rel", 0.0, 0.5), ("skin_rel", 0.0, 1.0)):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo < v <= hi):
+                raise ValueError(f"{name} = {v} is out of range; allowed {lo} < {name} <= {hi}")
+        for name in ("max_retries", "damp_steps"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or int(v) != v or v < 1:
+                raise ValueError(f"{name} = {v} is out of range; allowed integer >= 1")
+        if not (math.isfinite(self.density) and self.density > 0.0):
+            raise ValueError(f"density = {self.density} kg/m^3 is out of range; allowed > 0")
+        if self.minimizer not in ("fire", "cg"):
+            raise ValueError(f"minimizer = {self.minimizer!r} is out of range; allowed "
+                             "'fire' or 'cg'")
+        check_table_points(self.table_points)
+        if self.table_style not in TABLE_STYLES:
+            raise ValueError(f"table_style = {self.table_style!r} is out of range; allowed "
+                             f"{TABLE_STYLES}")
+
+
+def lammps_options(options: LammpsOptions | None = None, **overrides) -> LammpsOptions:
+    """``options`` (default: the defaults) with some fields replaced; ValueError naming an
+    unknown field."""
+    base = LammpsOptions() if options is None else options
+    names = {f.name for f in dataclasses.fields(LammpsOptions)}
+    for k in overrides:
+        if k not in names:
+            raise ValueError(f"{k} is not a LAMMPS backend option; allowed {sorted(names)}")
+    return dataclasses.replace(base, **overrides) if overrides else base
 
 
 def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton", *,
                     workdir: str | None = None, keep_files: bool = False,
-                    dmax_rel: float = 0.02, skin_rel: float = 0.1, max_retries: int = 20,
-                    density: float = 1000.0, damp_steps: int = 2000,
-                    minimizer: str = "fire", table_points: int = TABLE_POINTS_DEFAULT,
-                    table_style: str = "spline"):
+                    options: LammpsOptions | None = None, statistics: bool = False,
+                    frames=None, **option_overrides):
     """Compress ``packing`` with ``law`` following ``protocol`` on LAMMPS (paper Sec. 2.3.2).
 
-    The same protocol as :func:`micro.compress.compress`: affine isotropic remaps of the
-    cell (``change_box ... remap units box``) to ``protocol.alphas(alpha0)``, a relaxation
+    The same protocol as :func:`micro.compress.compress`: affine remaps of the cell
+    (``change_box ... remap units box``; isotropic, or one edge for the uniaxial
+    protocol) to ``protocol.alphas(alpha0)``, a relaxation
     at each point until max_i |f_i| <= force_tol_rel * mean contact force, then the virial
     stress (``compute pressure NULL virial``), the energy (``pe``, J), the contacts per
     particle (``compute contact/atom``) and the residual force; optional unloading.
@@ -368,16 +445,19 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
             (``pair_style granular`` ``hertz/material``, HertzLaw only; it has no energy, so
             it is relaxed by damped dynamics and the energy is summed here from the
             relaxed positions with ``law.energy``).
-    dmax_rel : ``min_modify dmax`` as a fraction of the smallest diameter.
-    skin_rel : neighbour skin as a fraction of the mean diameter.
-    table_points, table_style : N and interpolation ("linear" or "spline") of
-            ``pair_style table`` (pair = "table" only); N in TABLE_POINTS_RANGE.
+    options : :class:`LammpsOptions` (dmax, skin, retries, density, damped chunk,
+            minimizer, table); ``option_overrides`` replace single fields, e.g.
+            ``table_points=2000`` or ``max_retries=1``.
+    statistics, frames : as in :func:`micro.compress.compress`; computed here with our
+            kernels (micro/stats.py) from the positions LAMMPS dumps after every point
+            (laws without history only: our forces equal LAMMPS' for the same law).
     Files (data, script, results, log) live in a temporary directory (or ``workdir``),
     deleted at the end unless ``keep_files``.
     Returns a :class:`micro.compress.CompressionCurve` (provenance backend "lammps").
     """
     from micro.compress import CompressionCurve, CompressionProtocol, _law_provenance
     from micro.lammps_script import (
+        ScriptSpec,
         compression_script,
         read_dump_positions,
         read_results,
@@ -393,26 +473,28 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
         raise ValueError(f"ranks = {ranks} is out of range; allowed integer >= 1")
     if pair not in PAIR_STYLES:
         raise ValueError(f"pair = {pair!r} is out of range; allowed {PAIR_STYLES}")
-    for name, v, lo, hi in (("dmax_rel", dmax_rel, 0.0, 0.5), ("skin_rel", skin_rel, 0.0, 1.0)):
-        if not (math.isfinite(v) and lo < v <= hi):
-            raise ValueError(f"{name} = {v} is out of range; allowed {lo} < {name} <= {hi}")
-    if int(max_retries) != max_retries or max_retries < 1:
-        raise ValueError(f"max_retries = {max_retries} is out of range; allowed integer >= 1")
-    if minimizer not in ("fire", "cg"):
-        raise ValueError(f"minimizer = {minimizer!r} is out of range; allowed 'fire' or 'cg'")
+    opts = lammps_options(options, **option_overrides)
+    want_stats = bool(statistics) or frames is not None
+    if want_stats and getattr(law, "has_history", False):
+        raise ValueError("statistics/frames on the LAMMPS backend need a law without history "
+                         "(they are recomputed from the dumped positions with our kernels); "
+                         "allowed: the numba backend for SimilarityPlasticLaw")
+    if getattr(law, "has_history", False) and pair != "granular":
+        raise ValueError(f"pair = {pair!r} is out of range for law = {type(law).__name__}: a "
+                         "contact history cannot live in a Lepton expression or a table; "
+                         "allowed pair = 'granular' (the MDR model, docs/model/lammps.md)")
+    dmax_rel, skin_rel, max_retries = opts.dmax_rel, opts.skin_rel, opts.max_retries
+    density, damp_steps, minimizer = opts.density, opts.damp_steps, opts.minimizer
+    table_points, table_style = opts.table_points, opts.table_style
     ranks = int(ranks)
     atom_type, n_types = packing.material, len(packing.material_names)
     if pair == "table":
-        table_points = check_table_points(table_points)
-        if table_style not in TABLE_STYLES:
-            raise ValueError(f"table_style = {table_style!r} is out of range; allowed "
-                             f"{TABLE_STYLES}")
         atom_type, type_radius, type_material = table_types(packing)
         n_types = len(type_radius)
         tables = contact_tables(law, type_radius, type_material, table_points)
         pair_cmds: list[str] = []  # written once the work directory exists
     else:
-        pair_cmds = _pair_commands(law, packing, pair)
+        pair_cmds = _pair_commands(law, packing, pair, opts)
     lengths, alpha, n_load = _box_schedule(packing, protocol)
 
     radii = packing.radii
@@ -422,14 +504,23 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
     force_floor = relax_force_floor(law, radii, tol)
     # pseudo-dynamics (FIRE, damped runs): dt from the stiffest contact expected at
     # alpha_min on the lightest particle; viscous drag ~ sqrt(k m) for the damped runs
-    strain = 1.0 - (protocol.alpha_min / packing.alpha) ** (1.0 / 3.0)
+    strain = 1.0 - float(np.min(protocol.stretch(packing.alpha, protocol.alpha_min)))
     k_max = float(law.stiffness(max(strain, 1e-3) * 2.0 * r_max, r_max, r_max))
+    mdr = pair == "granular" and getattr(law, "has_history", False)
+    if mdr:  # elastic unloading is far stiffer than plastic loading
+        k_max = max(k_max, float(law.unloading_stiffness(max(strain, 1e-3) * 2.0 * r_max,
+                                                         r_max, r_max)))
     mass = density * 4.0 / 3.0 * math.pi * float(np.min(radii)) ** 3
     dt = 0.1 * math.sqrt(mass / k_max)
     relax_kw: dict = {"relax": "minimize", "minimizer": minimizer, "timestep": dt}
     if pair == "granular":
         relax_kw = {"relax": "damped", "timestep": dt, "damp_steps": int(damp_steps),
                     "viscous": 0.5 * math.sqrt(k_max * mass)}
+    if mdr:  # MDR: newton off, dynamic radii, its history updated step by step: ramps
+        relax_kw.update(newton=False, atom_style="sphere 1",
+                        ramp_steps=int(opts.ramp_steps or 500))
+    elif opts.ramp_steps:
+        relax_kw["ramp_steps"] = int(opts.ramp_steps)
 
     own_dir = workdir is None
     wd = tempfile.mkdtemp(prefix="micro-rve-lammps-") if own_dir else os.fspath(workdir)
@@ -448,14 +539,15 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
                     "micro-rve contact law for pair_style table: r [m], E [J], F = -dE/dr [N]"
                     f"\nlaw: {_law_provenance(law)}")))
             pair_cmds = table_pair_commands(table_style, table_points, table_path, tables)
-        dump_prefix = os.path.join(wd, "point_") if pair == "granular" else None
-        script = compression_script(
-            data_file=data, results_file=results, pair_commands=pair_cmds,
+        dump_prefix = (os.path.join(wd, "point_") if pair == "granular" or want_stats
+                       else None)
+        script = compression_script(ScriptSpec(
+            data_file=data, results_file=results, pair_commands=tuple(pair_cmds),
             box_lengths=lengths, n_load=n_load, skin=skin_rel * d_mean,
             force_tol_rel=tol, force_floor=force_floor, dmax=dmax_rel * d_min,
             max_iter=protocol.max_iter, max_retries=max_retries, dump_prefix=dump_prefix,
             d_mean=d_mean,
-            **relax_kw)
+            **relax_kw))
         with open(script_path, "w") as f:
             f.write(script)
         if ranks == 1:
@@ -484,7 +576,14 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
         table = read_results(results)
         k = table.shape[0]
         energy = table[:, 1].copy()
-        if pair == "granular":
+        points = None
+        if want_stats:
+            points = [packing.replace(positions=_wrapped(read_dump_positions(
+                f"{dump_prefix}{i}.dump", packing.n), lengths[i]), cell=lengths[i])
+                for i in range(k)]
+        if mdr:
+            energy = _path_work(lengths[:k], table)
+        elif pair == "granular":
             energy = np.array([contact_energy(law, read_dump_positions(f"{dump_prefix}{i}.dump",
                                                                        packing.n),
                                               radii, lengths[i], packing.material)
@@ -508,7 +607,17 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
     prov = {
         "backend": "lammps",
         "lammps_version": version,
-        "pair_style": pair_cmds[0].split()[1] + (" hertz/material" if pair == "granular" else ""),
+        "pair_style": pair_cmds[0].split()[1] + ((" mdr" if mdr else " hertz/material")
+                                                  if pair == "granular" else ""),
+        **({"mdr": {"model": "MDR (Zunker & Kamrin 2024): elastic-perfectly plastic, "
+                             "rigid-flat partition, apparent radius growth",
+                    "E_Pa": float(np.atleast_1d(law.E)[0]),
+                    "nu": float(np.atleast_1d(law.nu)[0]),
+                    "Y_Pa": float(pair_cmds[1].split()[6]),
+                    "psi_b": opts.mdr_psi_b, "ramp_steps": relax_kw["ramp_steps"],
+                    "energy": "work done on the cell along the path (trapezoid of "
+                              "V sigma : d ln L); pair granular reports no energy"}}
+           if mdr else {}),
         "pair_commands": pair_cmds,
         "ranks": ranks,
         **({"table": {"style": table_style, "points": table_points,
@@ -523,14 +632,67 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
                     "material_names": list(packing.material_names),
                     "mean_diameter_m": d_mean},
         "contact": _law_provenance(law),
-        "protocol": {"alpha_min": protocol.alpha_min, "steps": protocol.steps,
-                     "unload": protocol.unload, "force_tol_rel": tol,
-                     "max_iter": protocol.max_iter},
+        "protocol": protocol.as_dict(),
         "iterations": [int(v) for v in iters],
         "not_converged": not_conv,
         "wall_time_s": wall,
         "sign": "pressure = -tr(sigma)/3 > 0 in compression (virial only)",
     }
     branch = (np.arange(k) >= n_load).astype(np.int64)
-    return CompressionCurve(alpha[:k], table[:, 2], stress, table[:, 9], fmax, energy,
-                            branch, prov)
+    stats = {}
+    if points is not None:
+        stats = _point_statistics(points, law, alpha[:k], table[:, 2], branch, statistics,
+                                  frames)
+    curve = CompressionCurve(alpha[:k], table[:, 2], stress, table[:, 9], fmax, energy,
+                             branch, prov, stats)
+    if protocol.unload and np.any(branch == 1):
+        from micro.unloading import unloading_summary
+
+        prov["unloading"] = unloading_summary(curve, packing.alpha)
+        curve = CompressionCurve(alpha[:k], table[:, 2], stress, table[:, 9], fmax, energy,
+                                 branch, prov, stats)
+    return curve
+
+
+def _path_work(lengths, table) -> np.ndarray:
+    """Work [J] done on the cell up to each point: trapezoid of V sum_k sigma_kk d ln L_k
+    (sigma = -P from the results table, negative in compression, where d ln L < 0;
+    normal components only: the remaps are diagonal; -p dV for a hydrostatic path).
+    For a quasi-static path it is the work done on the contacts."""
+    V = np.prod(lengths, axis=1)
+    sig = -table[:, 3:6]  # pxx, pyy, pzz -> Cauchy normal stresses
+    dlnL = np.diff(np.log(lengths), axis=0)
+    inc = 0.5 * np.sum((V[:-1, None] * sig[:-1] + V[1:, None] * sig[1:]) * dlnL, axis=1)
+    return np.concatenate([[0.0], np.cumsum(inc)])
+
+
+def _wrapped(positions, cell):
+    """Centres in [0, L) per axis."""
+    pos = np.mod(positions, cell)
+    return np.where(pos >= cell, 0.0, pos)
+
+
+def _point_statistics(points, law, alpha, pressure, branch, statistics, frames) -> dict:
+    """micro.stats per point of a LAMMPS curve (and the extxyz frames), from the dumped
+    positions with our kernels."""
+    from micro.stats import FORCE_PDF_EDGES, point_statistics
+
+    if frames is not None:
+        from pathlib import Path
+
+        from micro.frames import write_frame
+
+        Path(frames).unlink(missing_ok=True)
+    rows = []
+    for i, pk in enumerate(points):
+        scalars, per_particle = point_statistics(pk, law)
+        rows.append(scalars)
+        if frames is not None:
+            write_frame(frames, pk, per_particle,
+                        {"step": i, "alpha": float(alpha[i]), "pressure_Pa": float(pressure[i]),
+                         "branch": int(branch[i])})
+    if not statistics:
+        return {}
+    out = {name: np.array([r[name] for r in rows]) for name in rows[0]}
+    out["force_pdf_edges"] = np.repeat(FORCE_PDF_EDGES[None, :], len(rows), axis=0)
+    return out

@@ -3,7 +3,7 @@
     rve compress bcc --cells 4 --kappa 530e6 --m 3 --diameter 50e-6 --alpha-min 1.0 \\
         --steps 40 [--law similarity|hertz|linear] [--backend numba|lammps] [--ranks N] \\
         [--pair lepton|table|granular [--table-points N]] [--unload] [--jitter A --seed S] \\
-        --out curve.csv
+        [--protocol hydrostatic|uniaxial [--axis x|y|z]] --out curve.csv
     rve compress FILE.extxyz|FILE.data ...   (a packing from a file)
     rve compress random --n 200 --fraction 0.6 [--polydispersity 0.2] ...
 
@@ -37,17 +37,31 @@ def add_arguments(parser) -> None:
                    help="random displacement amplitude of every centre [m]")
     g.add_argument("--seed", type=int, default=0, help="random seed (jitter, random packing)")
     c = parser.add_argument_group("contact law")
-    c.add_argument("--law", choices=("similarity", "hertz", "linear"), default="similarity")
+    c.add_argument("--law", choices=("similarity", "similarity-plastic", "hertz", "linear"),
+                   default="similarity",
+                   help="contact law; similarity-plastic: similarity loading, elastic "
+                        "(Mesarovic-Johnson) unloading from the largest overlap, with "
+                        "--E/--nu of the particles for the unloading")
     c.add_argument("--kappa", type=float, default=530e6, help="similarity kappa [Pa] (530e6)")
     c.add_argument("--m", type=float, default=3.0, help="similarity exponent m (3)")
-    c.add_argument("--E", type=float, default=200e9, dest="E", help="Hertz modulus [Pa]")
-    c.add_argument("--nu", type=float, default=0.3, help="Hertz Poisson ratio")
+    c.add_argument("--E", type=float, default=200e9, dest="E",
+                   help="Young's modulus [Pa] (hertz; similarity-plastic unloading)")
+    c.add_argument("--nu", type=float, default=0.3,
+                   help="Poisson ratio (hertz; similarity-plastic unloading)")
     c.add_argument("--k", type=float, default=1e5, help="linear stiffness [N/m]")
     p = parser.add_argument_group("protocol")
     p.add_argument("--alpha-min", type=float, default=1.0, dest="alpha_min",
                    help="final distension (default 1.0; may be < 1)")
     p.add_argument("--steps", type=int, default=40, help="loading steps (default 40)")
     p.add_argument("--unload", action="store_true", help="unload until p = 0 afterwards")
+    p.add_argument("--unload-refine", type=int, default=1, dest="unload_refine",
+                   help="unloading step = loading step / N (default 1; plastic contacts "
+                        "recover over a few per cent of their overlap: use 10-50)")
+    p.add_argument("--protocol", choices=("hydrostatic", "uniaxial"), default="hydrostatic",
+                   help="hydrostatic (isotropic remap, default) or uniaxial (die compaction: "
+                        "the --axis edge shortened, the two others fixed)")
+    p.add_argument("--axis", choices=("x", "y", "z"), default="x",
+                   help="compressed axis of the uniaxial protocol (default x)")
     p.add_argument("--force-tol", type=float, default=1e-6, dest="force_tol",
                    help="relaxation tolerance relative to the mean contact force")
     p.add_argument("--max-iter", type=int, default=100_000, dest="max_iter",
@@ -55,6 +69,8 @@ def add_arguments(parser) -> None:
     b = parser.add_argument_group("backend")
     b.add_argument("--backend", choices=("numba", "lammps"), default="numba")
     b.add_argument("--ranks", type=int, default=1, help="MPI ranks (lammps backend)")
+    b.add_argument("--oversubscribe", action="store_true",
+                   help="allow more MPI ranks than cores (slow: busy-polling ranks wait)")
     b.add_argument("--pair", choices=("lepton", "table", "granular"), default="lepton",
                    help="LAMMPS pair style (lammps backend): lepton (any law and packing; "
                         "default), table (the law tabulated per pair of atom types: equal "
@@ -66,6 +82,13 @@ def add_arguments(parser) -> None:
                    help=f"points N of pair_style table (--pair table only; default "
                         f"{TABLE_POINTS_DEFAULT}, allowed {TABLE_POINTS_RANGE[0]}.."
                         f"{TABLE_POINTS_RANGE[1]})")
+    o = parser.add_argument_group("output")
+    o.add_argument("--stats", action="store_true",
+                   help="record packing statistics per point (rattler-free coordination, "
+                        "contact-force moments and histogram, fabric tensor; micro.stats)")
+    o.add_argument("--dump", default=None, metavar="FRAMES.extxyz",
+                   help="write one extxyz frame per point (positions, radius, forces, "
+                        "per-particle stress; ASE and OVITO read it)")
     parser.add_argument("--out", required=True, help="output curve (.csv, or .h5/.hdf5)")
 
 
@@ -108,6 +131,16 @@ def _write(curve, out: Path) -> None:
         curve.to_csv(out)
 
 
+def _cores() -> int:
+    """Cores this process may run on."""
+    import os
+
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
 def run(args) -> int:
     from coupling.progress import progress
     from micro.compress import CompressionProtocol, compress
@@ -117,6 +150,13 @@ def run(args) -> int:
         raise FileNotFoundError(f"output folder {out.parent} does not exist")
     if args.ranks < 1:
         raise ValueError(f"ranks = {args.ranks} is out of range; allowed >= 1")
+    cores = _cores()
+    if args.ranks > cores and not getattr(args, "oversubscribe", False):
+        raise ValueError(f"ranks = {args.ranks} is out of range; allowed <= {cores} (the cores "
+                         "available here), or pass --oversubscribe")
+    dump = getattr(args, "dump", None)
+    if dump is not None and not Path(dump).parent.exists():
+        raise FileNotFoundError(f"dump folder {Path(dump).parent} does not exist")
     pair = getattr(args, "pair", "lepton")
     table_points = getattr(args, "table_points", None)
     if args.backend != "lammps" and pair != "lepton":
@@ -133,16 +173,20 @@ def run(args) -> int:
     law = build_law(args)
     protocol = CompressionProtocol(alpha_min=args.alpha_min, steps=args.steps,
                                    unload=args.unload, force_tol_rel=args.force_tol,
-                                   max_iter=args.max_iter)
+                                   max_iter=args.max_iter,
+                                   deformation=getattr(args, "protocol", "hydrostatic"),
+                                   axis="xyz".index(getattr(args, "axis", "x")),
+                                   unload_refine=getattr(args, "unload_refine", 1))
     packing = build_packing(args)
     protocol.alphas(packing.alpha)  # validates alpha_min against alpha0 before any work
     t0 = time.perf_counter()
-    planned = args.steps + 1 + (args.steps if args.unload else 0)
+    planned = args.steps + 1 + (args.steps * protocol.unload_refine if args.unload else 0)
     if args.backend == "lammps":
         from micro.lammps import compress_lammps
 
         kw = {"table_points": table_points} if pair == "table" else {}
-        curve = compress_lammps(packing, law, protocol, ranks=args.ranks, pair=pair, **kw)
+        curve = compress_lammps(packing, law, protocol, ranks=args.ranks, pair=pair,
+                                statistics=getattr(args, "stats", False), frames=dump, **kw)
         _write(curve, out)
     else:
         partial = out if out.suffix not in (".h5", ".hdf5") else None
@@ -151,7 +195,8 @@ def run(args) -> int:
                 bar.update(1)
                 bar.set_postfix(alpha=f"{alpha:.4f}", p=f"{p:.3e} Pa", refresh=False)
 
-            curve = compress(packing, law, protocol, progress=tick, partial_path=partial)
+            curve = compress(packing, law, protocol, progress=tick, partial_path=partial,
+                             statistics=getattr(args, "stats", False), frames=dump)
         _write(curve, out)
     wall = time.perf_counter() - t0
     prov = curve.provenance
@@ -165,6 +210,15 @@ def run(args) -> int:
     if bad:
         print(f"rve compress: warning: {len(bad)} step(s) did not reach the force tolerance "
               f"(see the provenance line of {out})", file=sys.stderr)
+    if dump is not None:
+        print(f"rve compress: {len(curve)} frames -> {dump}")
+    un = prov.get("unloading")
+    if un and un.get("alpha_zero_pressure") is not None:
+        print(f"rve compress: unloading modulus {un['bulk_modulus_Pa']:.4g} Pa, zero pressure "
+              f"at alpha = {un['alpha_zero_pressure']:.6g} (permanent densification "
+              f"{un['permanent_densification']:.4g})")
+    if un and un.get("bulk_modulus_warning"):
+        print(f"rve compress: warning: {un['bulk_modulus_warning']}", file=sys.stderr)
     if prov.get("interrupted"):
         print(f"rve compress: interrupted after {len(curve)} points "
               f"(alpha = {prov['stopped_at']['last_alpha']:.6g}); they are kept in {out}",

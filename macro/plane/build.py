@@ -71,7 +71,7 @@ def one_d_history(source: str, body: str, node: int):
         raise ValueError(f"from_1d {source!r}: body {body!r} not in the scene; bodies are "
                          f"{names}")
     hist = _History()
-    sim.run(scene.run["t_end"], scene.run["output_interval"], writer=hist)
+    sim.run(scene.run.t_end, scene.run.output_interval, writer=hist)
     k = names.index(body)
     i = np.arange(sim.node_offset[k], sim.node_offset[k + 1])[node]
     x = np.array(hist.x)[:, i]

@@ -5,13 +5,14 @@ from pathlib import Path
 
 from coupling.quasi3d import report_section, run_quasi3d
 from macro.results import ResultsWriter
-from macro.scene import build_simulation, paper_scene_text, parse_scene
+from macro.scene import build_simulation, paper_scene
 
 
 def test_quasi3d_check_runs_and_reports(tmp_path):
-    text = paper_scene_text(elements={"projectile": 40, "plunger": 8, "specimen": 40},
-                            t_end=70e-6, output_interval=0.5e-6)
-    sim, laws = build_simulation(parse_scene(text))
+    scene = paper_scene({"body.projectile.elements": 40, "body.plunger.elements": 8,
+                         "body.specimen.elements": 40}, t_end=70e-6, output_interval=0.5e-6)
+    text = scene.text
+    sim, laws = build_simulation(scene)
     one_d = tmp_path / "paper_1d.h5"
     with ResultsWriter(one_d, sim, scene_text=text, law=laws) as w:
         sim.run(70e-6, 0.5e-6, writer=w)

@@ -11,7 +11,7 @@ from macro.plane.build import build_plane_simulation
 from macro.plane.paper import compare_profiles, quasi3d_scene_text
 from macro.plane.results import PlaneResultsWriter, read_plane_results
 from macro.results import ResultsWriter, read_results
-from macro.scene import build_simulation, paper_scene_text, parse_scene
+from macro.scene import build_simulation, paper_scene, parse_scene
 
 T_END = 55e-6
 
@@ -19,9 +19,9 @@ T_END = 55e-6
 @pytest.fixture(scope="module")
 def one_d(tmp_path_factory):
     path = tmp_path_factory.mktemp("equiv") / "paper_1d.h5"
-    text = paper_scene_text(elements={"projectile": 80, "plunger": 16, "specimen": 160},
-                            t_end=T_END, output_interval=0.5e-6)
-    scene = parse_scene(text)
+    scene = paper_scene({"body.projectile.elements": 80, "body.plunger.elements": 16,
+                         "body.specimen.elements": 160}, t_end=T_END, output_interval=0.5e-6)
+    text = scene.text
     sim, laws = build_simulation(scene)
     with ResultsWriter(path, sim, scene_text=text, law=laws) as w:
         sim.run(T_END, 0.5e-6, writer=w)

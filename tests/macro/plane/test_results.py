@@ -13,7 +13,7 @@ import pytest
 
 from macro.plane.build import build_plane_simulation
 from macro.plane.results import PlaneResultsWriter, is_plane_results, read_plane_results
-from macro.scene import build_simulation, paper_scene_text, parse_scene
+from macro.scene import build_simulation, paper_scene, parse_scene
 from macro.xdmf import write_xdmf
 from tests.macro.plane.test_scene import SMALL
 
@@ -81,9 +81,10 @@ def test_xdmf_of_a_2d_file_is_a_meshio_time_series(tmp_path):
 def test_xdmf_of_a_1d_file_is_a_polyline_time_series(tmp_path):
     from macro.results import ResultsWriter, read_results
 
-    text = paper_scene_text(elements={"projectile": 8, "plunger": 4, "specimen": 10},
-                            t_end=2e-6, output_interval=1e-6)
-    sim, laws = build_simulation(parse_scene(text))
+    scene = paper_scene({"body.projectile.elements": 8, "body.plunger.elements": 4,
+                         "body.specimen.elements": 10}, t_end=2e-6, output_interval=1e-6)
+    text = scene.text
+    sim, laws = build_simulation(scene)
     path = tmp_path / "bar.h5"
     with ResultsWriter(path, sim, scene_text=text, law=laws) as w:
         sim.run(2e-6, 1e-6, writer=w)
