@@ -52,6 +52,7 @@ class PaperConfig:
     output_interval: float | None = None
     name: str = "full"
     low_pressure: str = "paper"
+    quasi3d_elements: tuple = (40, 80)
 
     def nearest(self, v) -> float:
         """The run velocity closest to ``v`` (the quick plan lacks some of the paper's)."""
@@ -61,7 +62,8 @@ class PaperConfig:
 FULL = PaperConfig()
 QUICK = PaperConfig(velocities=(52.0, 130.0), fig31_extra=(), sigma0s=(90e6, 120e6),
                     sigma0_velocities=(52.0,), betas=(0.0, 0.375), elements=(32, 8, 16),
-                    hugoniot_points=60, lammps_check=False, t_end=100e-6, name="quick")
+                    hugoniot_points=60, lammps_check=False, t_end=100e-6, name="quick",
+                    quasi3d_elements=(2, 16))
 
 
 def base_scene(cfg: PaperConfig) -> Scene:

@@ -382,7 +382,7 @@ def scene_from_data(data: dict, source: str = "") -> Scene:
     raw_run = data.get("run", {})
     if not isinstance(raw_run, dict):
         raise ValueError(f"[run] = {raw_run!r}; allowed a table")
-    run = RunSpec.from_data(raw_run)
+    run = RunSpec.from_data({k: v for k, v in raw_run.items() if k != "geometry"})
     raw_bodies = data.get("body", [])
     if not isinstance(raw_bodies, list) or not raw_bodies:
         raise ValueError("scene has no [[body]]")
@@ -439,6 +439,13 @@ def parse_scene(text: str) -> Scene:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"scene is not valid TOML: {exc}") from None
+    # [2D hook] [run] geometry: "bar" (default) = this 1D parser; "plane_strain",
+    # "axisymmetric" -> macro.plane.scene (which imports nothing from this module)
+    run = data.get("run")
+    if isinstance(run, dict) and run.get("geometry", "bar") != "bar":
+        from macro.plane.scene import parse_plane_scene
+
+        return parse_plane_scene(text)
     return scene_from_data(data, source=text)
 
 

@@ -39,6 +39,12 @@ def run(args) -> int:
     rve = args.rve
     if rve is not None and Path(rve).is_file():
         rve = str(Path(rve).resolve())  # typed on the command line: relative to the cwd
+    from macro.plane.scene import PlaneScene  # [2D hook] plane strain / axisymmetric scenes
+
+    if isinstance(scene, PlaneScene):
+        from coupling.impact_plane import run_plane_impact
+
+        return run_plane_impact(scene, args)
     changes = {k: v for k, v in (("velocity", args.velocity), ("beta_c", args.beta_c),
                                  ("elements", args.elements), ("sigma_0", args.sigma0),
                                  ("rve", rve)) if v is not None}
