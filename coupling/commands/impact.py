@@ -26,6 +26,7 @@ def run(args) -> int:
     from coupling.progress import progress
     from macro.results import ResultsWriter, read_results
     from macro.scene import build_simulation, load_scene, packaged_scene
+    from macro.xdmf import write_xdmf
 
     base = None  # the folder law paths in the scene are relative to
     if args.scene is None:
@@ -66,10 +67,15 @@ def run(args) -> int:
     except FloatingPointError as exc:
         import sys
 
-        print(f"rve impact: run failed: {exc}; frames so far are in {args.out}",
+        xdmf = write_xdmf(args.out)
+        print(f"rve impact: run failed: {exc}; frames so far are in {args.out} ({xdmf})",
               file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        write_xdmf(args.out)  # the frames there are, for ParaView
+        raise
     wall = time.perf_counter() - wall
+    xdmf = write_xdmf(args.out)
     res = read_results(args.out)
     parts = [f"wall {wall:.2f} s", f"{sim.steps} steps"]
     names = [b.name for b in sim.bodies]
@@ -80,7 +86,7 @@ def run(args) -> int:
     for b in res.bodies.values():
         if "porosity" in b.fields:
             parts.append(f"mean porosity ({b.name}) {b.fields['porosity'][-1].mean():.4f}")
-    parts.append(f"-> {args.out}")
+    parts.append(f"-> {args.out}, {xdmf}")
     print("rve impact: " + ", ".join(parts))
     if args.plots:
         for path in write_single_run_plots(res, args.plots):

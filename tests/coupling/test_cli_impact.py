@@ -1,6 +1,7 @@
 """`rve impact` end to end on a small scene: result file, summary line, plots, errors."""
 
 import numpy as np
+import pytest
 
 from coupling.cli import main
 from macro.results import read_results
@@ -26,6 +27,16 @@ def test_impact_writes_complete_results_summary_and_plots(tmp_path, capsys):
     assert res.law["specimen"]["rve"] == "ch"
     assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == [
         "contact_displacements.png", "energy_momentum.png", "profiles_specimen.png"]
+    # the XDMF sidecar beside the result: a time series meshio reads, the fields per element
+    import meshio
+
+    assert "r.xdmf" in line
+    with meshio.xdmf.TimeSeriesReader(str(tmp_path / "r.xdmf")) as reader:
+        points, cells = reader.read_points_cells()
+        t, point_data, cell_data = reader.read_data(reader.num_steps - 1)
+    assert reader.num_steps == res.time.size and t == pytest.approx(3e-6)
+    assert points.shape[0] == sum(b.X.size for b in res.bodies.values())
+    assert "porosity" in cell_data and "velocity" in point_data
 
 
 def test_impact_bad_scene_exits_2_with_one_line(tmp_path, capsys):
