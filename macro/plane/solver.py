@@ -16,6 +16,7 @@ import warnings
 
 import numpy as np
 
+from macro.frames import frame_times, run_frames
 from macro.material.kinds import MAT_POROUS
 from macro.material.point import material_update
 from macro.material.porosity.algorithm1 import ST_STATUS, porosity_status_message
@@ -531,41 +532,15 @@ class PlaneSimulation:
                               RuntimeWarning, stacklevel=2)
 
     def frame_times(self, t_end, output_interval):
-        if not (np.isfinite(t_end) and t_end > 0.0):
-            raise ValueError(f"t_end = {t_end} s is out of range; allowed > 0")
-        if not (np.isfinite(output_interval) and 0.0 < output_interval <= t_end):
-            raise ValueError(f"output_interval = {output_interval} s is out of range; "
-                             f"allowed 0 < interval <= t_end = {t_end}")
-        n = int(math.floor(t_end / output_interval + 1e-9))
-        times = output_interval * np.arange(n + 1)
-        if t_end - times[-1] > 1e-9 * output_interval:
-            times = np.append(times, t_end)
-        return times
+        """Output times [s] (``macro.frames.frame_times``)."""
+        return frame_times(t_end, output_interval)
 
     def run(self, t_end, output_interval, writer=None, progress=None):
         """Advance to t_end [s], calling writer.write_frame(self) at every output time;
         checks the hourglass energy at every frame and the contacts at the end. Returns
         the frame times [s]."""
         times = self.frame_times(t_end, output_interval)
-        if writer is not None and self.t == 0.0:
-            writer.write_frame(self)
-        try:
-            for t_next in times[times > self.t * (1.0 + 1e-12)]:
-                t_prev = self.t
-                self.advance_to(t_next)
-                self.check_hourglass()
-                if writer is not None:
-                    writer.write_frame(self)
-                if progress is not None:
-                    progress.update(self.t - t_prev)
-        except FloatingPointError as exc:
-            if writer is not None:
-                writer.fail(f"failed: {exc}")
-            raise
-        except KeyboardInterrupt:
-            if writer is not None:
-                writer.fail(f"interrupted at t = {self.t:.6g} s")
-            raise
+        run_frames(self, times, writer, progress, after_frame=self.check_hourglass)
         self.check_contacts()
         if writer is not None:
             writer.complete()
