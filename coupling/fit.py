@@ -33,6 +33,24 @@ FIT_KINDS = ("table", "chebyshev", "polynomial")
 DEFAULT_ORDER = {"chebyshev": 12, "polynomial": 6}
 P_FLOOR_FRACTION = 1e-3
 """Relative residuals use max(|p_i|, P_FLOOR_FRACTION * max p) as denominator."""
+ALPHA_ROUNDOFF_ULPS = 16
+"""alpha within ALPHA_ROUNDOFF_ULPS eps of 1 is alpha = 1 (round-off of a remapped cell)."""
+
+
+def snap_full_density(alpha: np.ndarray) -> np.ndarray:
+    """alpha with the values within ALPHA_ROUNDOFF_ULPS ulps of 1 set to exactly 1.
+
+    A compression to ``alpha_min = 1`` measures alpha = v / v_s0 of the remapped cell:
+    the product of three edges scaled by (alpha / alpha0)^(1/3), step after step, lands
+    a few ulps off the target (0.9999999999999998 for 10 steps on BCC, 1.0000000000000004
+    for 5 on SC).  That point is full density, not an overlap of solid volume, and a law
+    starting a few ulps above 1 would not cover alpha = 1; a genuinely smaller alpha is
+    kept (and refused by the fit).
+    """
+    alpha = np.array(alpha, dtype=np.float64)
+    tol = ALPHA_ROUNDOFF_ULPS * np.finfo(np.float64).eps
+    alpha[np.abs(alpha - 1.0) <= tol] = 1.0
+    return alpha
 
 
 @dataclass(frozen=True)
@@ -88,7 +106,7 @@ def estimate_exponent(alpha, p, alpha0: float) -> float:
 
 
 def _prepare(alpha, p, alpha0, m, e):
-    alpha = np.asarray(alpha, dtype=np.float64).ravel()
+    alpha = snap_full_density(np.asarray(alpha, dtype=np.float64).ravel())
     p = np.asarray(p, dtype=np.float64).ravel()
     if alpha.shape != p.shape:
         raise ValueError(f"alpha and p: sizes differ ({alpha.size}, {p.size})")
