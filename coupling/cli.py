@@ -3,8 +3,9 @@
 Each sub-command lives in ``coupling/commands/<name>.py`` and defines
 ``add_arguments(parser)`` and ``run(args) -> int``.  Only the chosen module is
 imported, so ``rve --help`` is instant and a broken optional dependency of one
-command never breaks another.  Bad input (``ValueError``, missing files) ends
-with one clear line on stderr and exit code 2.
+command never breaks another.  Bad input (``ValueError``, ``KeyError``) and file
+system errors (``OSError``: missing file, a folder where a file is written, a full
+disk) end with one clear line on stderr naming the field or path, and exit code 2.
 """
 
 from __future__ import annotations
@@ -42,6 +43,14 @@ def _usage(commands: dict[str, tuple[str, str]]) -> str:
     return "\n".join(lines)
 
 
+def _os_error_line(exc: OSError) -> str:
+    """One line naming the path of an OSError (ours carry a full message instead)."""
+    if exc.filename is None:
+        return " ".join(str(exc).split())
+    what = exc.strerror or type(exc).__name__
+    return f"{exc.filename}: {what}"
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     commands = _available()
@@ -64,9 +73,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv[1:])
     try:
         return int(module.run(args) or 0)
-    except (ValueError, FileNotFoundError, KeyError) as exc:
+    except (ValueError, KeyError) as exc:
         msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"rve {name}: error: {msg}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # missing file, a folder given as a file, disk full, ...
+        print(f"rve {name}: error: {_os_error_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"rve {name}: interrupted; results written so far are kept", file=sys.stderr)

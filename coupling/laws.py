@@ -214,7 +214,16 @@ class RVELaw:
 
     @classmethod
     def load(cls, path) -> RVELaw:
-        return law_from_json(Path(path).read_text())
+        """The law in a law file; a file that is not one is a ValueError naming it."""
+        path = Path(path)
+        try:
+            return law_from_json(path.read_text())
+        except UnicodeDecodeError as exc:
+            raise ValueError(f"law file {path} is not a text (JSON) file") from exc
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"law file {path} is not JSON ({exc})") from exc
+        except ValueError as exc:
+            raise ValueError(f"law file {path}: {exc}") from exc
 
     def __repr__(self) -> str:
         lo, hi = self.domain
@@ -574,12 +583,27 @@ _BY_KIND = {KIND_TABLE: TabulatedLaw, KIND_CHEBYSHEV: ChebyshevLaw,
 def law_from_json(text: str) -> RVELaw:
     """A law from law-file text; refuses unknown formats and invalid laws."""
     doc = json.loads(text)
+    if not isinstance(doc, dict):
+        raise ValueError(f"the document is a JSON {type(doc).__name__}; allowed a JSON "
+                         f"object with format = {LAW_FILE_FORMAT!r}")
     if doc.get("format") != LAW_FILE_FORMAT:
         raise ValueError(f"format = {doc.get('format')!r} is not a law file; "
                          f"expected {LAW_FILE_FORMAT!r}")
-    kind = int(doc["kind"])
-    params = np.array(doc["params"], dtype=np.float64)
+    for key in ("kind", "params"):
+        if key not in doc:
+            raise ValueError(f"{key}: missing; a law file has format, kind and params")
+    try:
+        kind = int(doc["kind"])
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise ValueError(f"kind = {doc['kind']!r} is not an integer law kind; allowed "
+                         f"{sorted(KIND_NAMES)}") from exc
+    try:
+        params = np.array(doc["params"], dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"params = {doc['params']!r} is not a list of numbers") from exc
     prov = doc.get("provenance", {})
+    if not isinstance(prov, dict):
+        raise ValueError(f"provenance is a JSON {type(prov).__name__}; allowed an object")
     if kind in (KIND_CH_SIMPLE, KIND_CH_FULL):
         variant = "simple" if kind == KIND_CH_SIMPLE else "full"
         law = CarrollHolt(params[CH_MU_S], params[CH_Y], params[CH_ALPHA0], variant)

@@ -82,6 +82,10 @@ def run(args) -> int:
                          "allowed one, or one per file")
     if args.max_nfev < 1:
         raise ValueError(f"--max-solves = {args.max_nfev} is out of range; allowed >= 1")
+    if args.out:
+        from coupling.outpaths import check_output_folder
+
+        check_output_folder(args.out, "--out")
     exps = []
     for i, path in enumerate(args.data):
         changes = dict(fixed)

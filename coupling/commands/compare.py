@@ -97,9 +97,11 @@ def parse_velocities(text: str) -> list[float]:
 
 def run(args) -> int:
     from coupling.compare import compare, results_by_law
+    from coupling.outpaths import check_output_folder
     from coupling.plots_compare import write_comparison_plots
     from coupling.progress import progress
 
+    check_output_folder(args.out, "--out")
     laws = named_laws(split_laws(args.laws))
     velocities = parse_velocities(args.velocities)
     if args.workers < 1:

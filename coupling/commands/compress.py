@@ -142,10 +142,13 @@ def _cores() -> int:
 
 
 def run(args) -> int:
+    from coupling.outpaths import check_output_file
     from coupling.progress import progress
     from micro.compress import CompressionProtocol, compress
 
-    out = Path(args.out)
+    out = check_output_file(args.out, "--out")
+    if getattr(args, "dump", None) is not None:
+        check_output_file(args.dump, "--dump")
     if not out.parent.exists():
         raise FileNotFoundError(f"output folder {out.parent} does not exist")
     if args.ranks < 1:

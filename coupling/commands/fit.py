@@ -107,7 +107,11 @@ def _exponent_from_provenance(prov):
 
 def run(args) -> int:
     from coupling.fit import fit_law, plot_fit
+    from coupling.outpaths import check_output_file
 
+    check_output_file(args.out, "--out")
+    if args.plot:
+        check_output_file(args.plot, "--plot")
     stress = getattr(args, "stress", "mean")
     alpha, p, branch, curve_prov = read_curve_csv(
         args.curve, "axial_stress_Pa" if stress == "axial" else "pressure_Pa")

@@ -165,6 +165,10 @@ def _plots(res, out):
 
 
 def run(args) -> int:
+    from coupling.outpaths import check_output_folder
+
+    if args.out is not None:
+        check_output_folder(args.out, "--out")
     material = get_material(args.material)
     if not isinstance(material, PorousMaterial):
         porous = [k for k, m in MATERIALS.items() if isinstance(m, PorousMaterial)]

@@ -23,10 +23,14 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
+    from coupling.outpaths import check_output_file, check_output_folder
     from coupling.progress import progress
     from macro.results import ResultsWriter, read_results
     from macro.scene import build_simulation, load_scene, packaged_scene
 
+    check_output_file(args.out, "--out")
+    if args.plots:
+        check_output_folder(args.plots, "--plots")
     if args.scene is None:
         scene = packaged_scene("paper")
     elif not Path(args.scene).exists() and "/" not in args.scene and \

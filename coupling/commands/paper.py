@@ -174,7 +174,9 @@ def run(args) -> int:
         args.workers = 1 if args.quick else 2
     if args.workers < 1:
         raise ValueError(f"--workers = {args.workers} is out of range; allowed >= 1")
-    out = Path(args.out)
+    from coupling.outpaths import check_output_folder
+
+    out = check_output_folder(args.out, "--out")
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
     timings = {}

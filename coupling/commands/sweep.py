@@ -35,6 +35,7 @@ def add_arguments(parser):
 def run(args) -> int:
     from pathlib import Path
 
+    from coupling.outpaths import check_output_folder
     from coupling.sweep import (
         build_cases,
         load_spec,
@@ -45,6 +46,7 @@ def run(args) -> int:
         summarize,
     )
 
+    check_output_folder(args.out, "--out")
     if args.workers < 1:
         raise ValueError(f"--workers = {args.workers} is out of range; allowed >= 1")
     if args.scheduler is not None and args.workers != 1:
