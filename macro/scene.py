@@ -20,7 +20,7 @@ record = ["stress_xx"]    # optional element fields to write
 
 [[contact]]               # optional; default: every consecutive pair
 between = ["projectile", "plunger"]
-kind = "penalty"          # optional: "penalty" (default) or "tie"
+kind = "penalty"          # optional: "penalty" (default), "tie" or "none"
 stiffness = 1e16          # N/m3, or "auto" (as stiff as the stiffer adjacent element)
 ```
 
@@ -33,7 +33,10 @@ handed to the resolver as a dict, e.g. a packing recipe for ``coupling.resolve``
 of Algorithm 1 per update), ``n_table`` (knots of those tables, only with
 ``porosity_solver = "table"``) and ``fixed_end`` ("none" | "front" | "back"). Any other
 key of a body must be a field of its material (e.g. ``sigma_0``, ``tmd``, ``E``): an
-override. Unknown keys are errors naming the key and the body. Default contact
+override. Unknown keys are errors naming the key and the body. A ``[[contact]]`` list
+must name every consecutive pair (a pair left out is an error naming it); ``kind =
+"none"`` declares on purpose that a pair does not interact (the solver then stops the
+run if the two bodies interpenetrate). Default contact
 stiffness: K2 = 1e14 N/m3 when the body behind or ahead is porous, K1 = 1e16 N/m3
 otherwise (Section 4.1).
 
@@ -70,7 +73,8 @@ BODY_KEYS = ("name", "length", "elements", "velocity", "material", "rve", "beta_
              "viscosity", "heating", "porosity_solver", "n_table", "fixed_end", "record")
 POROUS_KEYS = ("rve", "heating", "porosity_solver", "n_table")
 CONTACT_KEYS = ("between", "kind", "stiffness")
-CONTACT_KINDS = ("penalty", "tie")
+CONTACT_KINDS = ("penalty", "tie", "none")
+"""Scene contact kinds: the solver's (``macro.bar.solver.CONTACT_KINDS``) and "none"."""
 HEATING = tuple(HEATING_FLAGS)
 POROSITY_SOLVER_DEFAULT = "table"
 
@@ -299,7 +303,8 @@ class BodySpec:
 @dataclass(frozen=True)
 class ContactSpec:
     """One ``[[contact]]``: the two consecutive bodies (behind, ahead), the kind
-    ("penalty" or "tie") and the penalty stiffness K [N/m3] or "auto" (unused by a tie)."""
+    ("penalty", "tie" or "none") and the penalty stiffness K [N/m3] or "auto" (unused by
+    a tie or "none")."""
 
     between: tuple[str, str]
     stiffness: float | str
@@ -414,6 +419,12 @@ def scene_from_data(data: dict, source: str = "") -> Scene:
         if K != "auto":
             K = _num(where, "stiffness", K, 0.0)
         contacts.append(ContactSpec((a, bname), K, kind))
+    declared = {c.between for c in contacts}
+    for a, bname in zip(names[:-1], names[1:], strict=True):
+        if (a, bname) not in declared:
+            raise ValueError(f"bodies {a!r} and {bname!r} are adjacent but have no "
+                             f"[[contact]]; allowed: declare one (between = [{a!r}, "
+                             f"{bname!r}]), with kind = 'none' if they must not interact")
     return Scene(run=run, bodies=tuple(bodies), contacts=tuple(contacts), source=source)
 
 
@@ -584,7 +595,7 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
         built.append(material_body(b.name, x, b.length, b.elements, b.material_obj, **kw))
         x += b.length
     contacts = [Contact(c.between[0], c.between[1], c.stiffness, kind=c.kind)
-                for c in scene.contacts]
+                for c in scene.contacts if c.kind != "none"]
     sim = Simulation(built, contacts, area=scene.run.area, dt_safety=scene.run.dt_safety,
                      dt=scene.run.dt, backend=backend, subcycle=scene.run.subcycle)
     return sim, laws

@@ -64,6 +64,10 @@ Gershgorin bound; 0.8 leaves room for stiffening within a step)."""
 CONTACT_KINDS = {"penalty": CONTACT_PENALTY, "tie": CONTACT_TIE}
 """Contact kinds: a penalty spring, or a tie (the nodes join when they meet and part when
 the interface would pull; no stiffness, no step limit; ``macro.bar.kernels``)."""
+FREE_OVERLAP_TOLERANCE = 1e-6
+"""Consecutive bodies without a contact interpenetrate when the last node of the one
+behind is ahead of the first node of the next by more than this x the shorter of their
+two adjacent elements (reference length): checked at every :meth:`Simulation.advance_to`."""
 AUTO_STIFFNESS_FACTOR = 1.0
 """``stiffness = "auto"``: K = this x the larger axial stiffness rho0 c^2 / l0 [N/m3] of
 the two adjacent elements at rest (the spring as stiff as one element: the contact
@@ -144,6 +148,7 @@ class Simulation:
         steps x fine elements."""
         self._advance, self._force_pass = _kernels(backend)
         self._assemble()
+        self._free_pairs = self._pairs_without_contact()
         self.t = 0.0
         self.steps = 0
         self._initialize()
@@ -237,6 +242,31 @@ class Simulation:
             np.array(cea, dtype=np.int64), np.array(ceb, dtype=np.int64), self.contact_K,
             self.contact_f, np.array(ckind, dtype=np.int64), np.zeros(nc, dtype=np.int64),
             np.zeros(nc), np.zeros(nc), np.full(nc, np.inf))
+
+    def _pairs_without_contact(self):
+        """(name behind, name ahead, node behind, node ahead, tolerance [m]) of the
+        consecutive bodies no contact joins (:data:`FREE_OVERLAP_TOLERANCE`)."""
+        joined = {frozenset((c.a, c.b)) for c in self.contacts}
+        pairs = []
+        for k in range(len(self.bodies) - 1):
+            a, b = self.bodies[k].name, self.bodies[k + 1].name
+            if frozenset((a, b)) in joined:
+                continue
+            ia, ib = int(self.node_offset[k + 1] - 1), int(self.node_offset[k + 1])
+            ea, eb = int(self.elem_offset[k + 1] - 1), int(self.elem_offset[k + 1])
+            tol = FREE_OVERLAP_TOLERANCE * min(self.mesh.l0[ea], self.mesh.l0[eb])
+            pairs.append((a, b, ia, ib, tol))
+        return pairs
+
+    def _check_free_pairs(self):
+        """FloatingPointError if consecutive bodies without a contact interpenetrate."""
+        for a, b, ia, ib, tol in self._free_pairs:
+            overlap = self.x[ia] - self.x[ib]
+            if overlap > tol:
+                raise FloatingPointError(
+                    f"bodies '{a}' and '{b}' interpenetrate by {overlap:.6g} m at "
+                    f"t = {self.t:.6g} s (step {self.steps}): they have no contact; "
+                    "declare one ([[contact]] kind 'penalty' or 'tie')")
 
     def _containers(self):
         return (self.nodes, self.mesh, self.body_table, self.elements, self.contact_table,
@@ -373,6 +403,7 @@ class Simulation:
         self.dt_next = float(clock[CL_DT_NEXT])
         self.dt_next_fine = float(clock[CL_DT_NEXT_FINE])
         self._check_status()
+        self._check_free_pairs()
         if not (np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.v))):
             bad = int(np.flatnonzero(~(np.isfinite(self.x) & np.isfinite(self.v)))[0])
             k = int(np.searchsorted(self.node_offset, bad, side="right") - 1)
