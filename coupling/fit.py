@@ -85,6 +85,33 @@ class FitReport:
                 f"alpha0 = {self.alpha0:.6g})")
 
 
+MONOTONE_TOLERANCE = 1e-3
+"""A loading curve is non-monotone when p rises with alpha by more than this x max p."""
+RESIDUAL_WARNING = 0.05
+"""`rve fit` warns when the max relative residual of the fit exceeds this."""
+
+
+def monotonicity_violation(alpha, p) -> tuple[float, float | None]:
+    """(largest rise of p with increasing alpha / max p, alpha where it peaks).
+
+    A loading curve has p non-increasing in alpha; with the points sorted by alpha, the
+    rise at point i is p_i - min_{j<i} p_j (p above the lowest pressure met at smaller
+    alpha).  Returns (0, None) for a monotone curve or one without positive pressure.
+    """
+    alpha = np.asarray(alpha, dtype=np.float64).ravel()
+    p = np.asarray(p, dtype=np.float64).ravel()
+    order = np.argsort(alpha, kind="stable")
+    a, q = alpha[order], p[order]
+    p_max = float(np.max(q)) if q.size else 0.0
+    if q.size < 2 or not p_max > 0.0:
+        return 0.0, None
+    rise = q[1:] - np.minimum.accumulate(q[:-1])
+    i = int(np.argmax(rise))
+    if not rise[i] > 0.0:
+        return 0.0, None
+    return float(rise[i] / p_max), float(a[i + 1])
+
+
 def exponent_of_m(m: float) -> float:
     """First-contact exponent e = 1 + 1/(2m) of the similarity law (paper Eq. 32)."""
     if not (np.isfinite(m) and m > 0.0):

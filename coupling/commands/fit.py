@@ -4,7 +4,12 @@
         [--alpha0 A] [--m M] [--rescale-to A_NEW] [--stress mean|axial] --out law.json
         [--plot fit.png]
 
-Prints the max and RMS relative residual and the condition number; the law file
+A curve marked interrupted or partial in its provenance (``micro.compress`` marks a
+Ctrl-C'd run "interrupted" and the file it rewrites after every point "partial") is
+refused unless ``--allow-interrupted``; a loading branch whose p rises with alpha by
+more than 1e-3 x max p is refused unless ``--allow-nonmonotone``.
+Prints the max and RMS relative residual (a warning above 5 %) and the condition
+number; the law file
 carries the provenance: the curve's own provenance line (packing, contact law,
 backend, ...), the curve file, the sha256 of the fitted data, the fit kind, order
 and residuals.  alpha0 defaults to the packing's alpha0 in the curve provenance, else
@@ -38,6 +43,12 @@ def add_arguments(parser) -> None:
     parser.add_argument("--stress", choices=("mean", "axial"), default="mean",
                         help="stress to fit: mean pressure (default) or the axial stress of "
                              "a uniaxial (die) curve")
+    parser.add_argument("--allow-interrupted", action="store_true", dest="allow_interrupted",
+                        help="fit a curve marked interrupted or partial (its provenance "
+                             "line): it stops short of the alpha asked for")
+    parser.add_argument("--allow-nonmonotone", action="store_true", dest="allow_nonmonotone",
+                        help="fit a loading curve whose p rises with alpha somewhere "
+                             "(the monotone law then misses those points)")
     parser.add_argument("--out", required=True, help="law file to write (JSON)")
     parser.add_argument("--plot", default=None, help="PNG of data, law and residuals")
 
@@ -105,6 +116,33 @@ def _exponent_from_provenance(prov):
     return None, None
 
 
+def _check_complete_and_monotone(args, prov, alpha, p) -> None:
+    """Refuse (ValueError) an interrupted/partial curve and a non-monotone loading branch
+    unless --allow-interrupted / --allow-nonmonotone; warn when allowed."""
+    import sys
+
+    from coupling.fit import MONOTONE_TOLERANCE, monotonicity_violation
+
+    marks = [k for k in ("interrupted", "partial") if isinstance(prov, dict) and prov.get(k)]
+    if marks:
+        stop = (prov.get("stopped_at") or {}).get("last_alpha")
+        where = f" (stopped at alpha = {stop:.6g})" if isinstance(stop, float) else ""
+        msg = (f"curve {args.curve} is marked {' and '.join(marks)} in its provenance"
+               f"{where}: it does not reach the alpha_min asked for")
+        if not getattr(args, "allow_interrupted", False):
+            raise ValueError(f"{msg}; finish the compression, or pass --allow-interrupted")
+        print(f"rve fit: warning: {msg}", file=sys.stderr)
+    if args.branch != "load":
+        return
+    rise, at = monotonicity_violation(alpha, p)
+    if rise > MONOTONE_TOLERANCE:
+        msg = (f"curve {args.curve} is non-monotone: p rises with alpha by {rise:.3g} x "
+               f"max p up to alpha = {at:.6g} (allowed {MONOTONE_TOLERANCE:g})")
+        if not getattr(args, "allow_nonmonotone", False):
+            raise ValueError(f"{msg}; pass --allow-nonmonotone to fit it anyway")
+        print(f"rve fit: warning: {msg}", file=sys.stderr)
+
+
 def run(args) -> int:
     from coupling.fit import fit_law, plot_fit
     from coupling.outpaths import check_output_file
@@ -123,6 +161,7 @@ def run(args) -> int:
     if not sel.any():
         raise ValueError(f"branch = {args.branch!r}: the curve has no such points")
     alpha, p = alpha[sel], p[sel]
+    _check_complete_and_monotone(args, curve_prov, alpha, p)
     alpha0 = args.alpha0
     if alpha0 is None:
         packing = curve_prov.get("packing") if isinstance(curve_prov, dict) else None
@@ -152,6 +191,14 @@ def run(args) -> int:
     print(f"RMS relative residual: {report.rms_rel_residual:.6e}")
     print(f"condition number: {report.condition_number:.6e}")
     print(f"{report.summary()}")
+    from coupling.fit import RESIDUAL_WARNING
+
+    if report.max_rel_residual > RESIDUAL_WARNING:
+        import sys
+
+        print(f"rve fit: warning: max relative residual {report.max_rel_residual:.3g} > "
+              f"{RESIDUAL_WARNING:g}: the law misses the data there (see --plot)",
+              file=sys.stderr)
     print(f"law written to {out}")
     if args.plot:  # data against the law as fitted (before any rescaling)
         plot_fit(alpha, p, fitted, args.plot, report)
