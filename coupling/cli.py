@@ -80,8 +80,10 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # missing file, a folder given as a file, disk full, ...
         print(f"rve {name}: error: {_os_error_line(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"rve {name}: interrupted; results written so far are kept", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        # a message (e.g. an interrupted law derivation: nothing cached) says what is kept
+        said = exc.args[0] if exc.args else "interrupted; results written so far are kept"
+        print(f"rve {name}: {said}", file=sys.stderr)
         return 130
 
 

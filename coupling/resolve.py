@@ -29,6 +29,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import tomllib
 from functools import partial
 from pathlib import Path
@@ -131,8 +132,15 @@ def recipe_sha256(recipe) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+ALPHA_MIN_MATCH = 1e-9
+"""A recipe's curve (and its cached law) reaches alpha_min when its lowest alpha is
+within this of it (the DEM lands within ulps; fit_law snaps ulps off 1 to 1)."""
+
+
 def compress_recipe(recipe, progress=None):
-    """The micro.compress.CompressionCurve of a (normalised) recipe on its backend."""
+    """The micro.compress.CompressionCurve of a (normalised) recipe on its backend,
+    complete (:func:`check_complete_curve`): an interrupted compression raises
+    KeyboardInterrupt again instead of returning its partial curve."""
     r = normalise_recipe(recipe)
     packing = lattice(r["lattice"], r["cells"], r["diameter"])
     law = SimilarityLaw(kappa=r["kappa"], m=r["m"])
@@ -140,8 +148,32 @@ def compress_recipe(recipe, progress=None):
     if r["backend"] == "lammps":
         from micro.lammps import compress_lammps
 
-        return compress_lammps(packing, law, protocol)
-    return compress(packing, law, protocol, progress=progress)
+        curve = compress_lammps(packing, law, protocol)
+    else:
+        curve = compress(packing, law, protocol, progress=progress)
+    check_complete_curve(r, curve)
+    return curve
+
+
+def check_complete_curve(recipe, curve) -> None:
+    """Refuse a partial curve of a recipe: KeyboardInterrupt if the compression was
+    interrupted (micro.compress returns what it had), ValueError if it has fewer than
+    steps + 1 loading points or does not reach alpha_min.  A law fitted on a partial
+    curve covers [alpha_stop, alpha0] only and must never be cached."""
+    r = normalise_recipe(recipe)
+    prov = curve.provenance
+    sha = recipe_sha256(r)[:12]
+    if prov.get("interrupted") or prov.get("partial"):
+        stop = (prov.get("stopped_at") or {}).get("last_alpha")
+        raise KeyboardInterrupt(f"law derivation of recipe {sha} interrupted at alpha = "
+                                f"{stop}; nothing cached")
+    alpha = np.asarray(curve.alpha)[np.asarray(curve.branch) == 0]
+    if alpha.size < r["steps"] + 1 or abs(float(alpha.min()) - r["alpha_min"]) > \
+            ALPHA_MIN_MATCH:
+        low = float(alpha.min()) if alpha.size else None
+        raise ValueError(f"compression curve of recipe {sha} is incomplete: {alpha.size} "
+                         f"loading points down to alpha = {low}; expected "
+                         f"{r['steps'] + 1} down to alpha_min = {r['alpha_min']}")
 
 
 def fit_recipe_curve(recipe, curve):
@@ -180,13 +212,24 @@ def derive_law(recipe, out=None):
 
 def derive_cached(recipe, cache_dir=None):
     """(law, path, cached): the recipe's law from the cache, or compressed, fitted and
-    written there (law JSON ``<sha>.json`` and the curve ``<sha>.csv``)."""
+    written there (law JSON ``<sha>.json`` and the curve ``<sha>.csv``).
+
+    A cached file is used only if it is readable, carries this recipe's hash and covers
+    [alpha_min, alpha0]; otherwise it is derived again, with a message on stderr.  An
+    interrupted compression raises (KeyboardInterrupt) before anything is written."""
     r = normalise_recipe(recipe)
     sha = recipe_sha256(r)
     folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     path = folder / f"{sha}.json"
     if path.is_file():
-        return load_law(path), path, True
+        try:
+            law = load_law(path)
+            stale = _stale_reason(law, r, sha)
+        except (ValueError, KeyError) as exc:  # unreadable: derived again below
+            stale = f"unreadable ({exc})"
+        if stale is None:
+            return law, path, True
+        print(f"law cache: {path} {stale}; derived again", file=sys.stderr)
     curve = compress_recipe(r)
     law, _ = fit_recipe_curve(r, curve)
     folder.mkdir(parents=True, exist_ok=True)
@@ -195,6 +238,19 @@ def derive_cached(recipe, cache_dir=None):
     law.save(tmp)
     os.replace(tmp, path)  # atomic: concurrent workers never read half a file
     return law, path, False
+
+
+def _stale_reason(law, recipe, sha) -> str | None:
+    """Why a cached law cannot be the recipe's (another recipe's hash, or a domain that
+    does not reach alpha_min: a partial derivation), or None when it can."""
+    got = law.provenance.get("recipe_sha256")
+    if got != sha:
+        return f"holds the law of recipe {str(got)[:12]}, not {sha[:12]}"
+    lo = float(law.domain[0])
+    if abs(lo - recipe["alpha_min"]) > ALPHA_MIN_MATCH:
+        return (f"covers alpha >= {lo:.6g}, short of the recipe's alpha_min = "
+                f"{recipe['alpha_min']:.6g} (a partial derivation)")
+    return None
 
 
 def is_recipe_text(value) -> bool:
