@@ -7,7 +7,9 @@ Datasets (float64, SI; frames along axis 0, resizable; frames are buffered in me
 and written + flushed in blocks, every ``flush_frames`` frames or ``flush_seconds`` of
 wall time, whichever comes first, and always on complete / fail / close, so an
 interrupted or failed run keeps every frame; a killed process loses at most the frames
-since the last flush):
+since the last flush; the file is written under a temporary name in the same folder and
+renamed onto its path at the first flush, so a process killed before that leaves the
+previous file at the path untouched):
 ``time`` [s]; ``bodies/<name>/X`` [m] (nodes); ``bodies/<name>/x`` [m], ``v`` [m/s]
 (frames x nodes); ``bodies/<name>/<field>`` (frames x elements) for the recorded
 fields; the ``bodies`` group's attribute ``order`` (JSON list) keeps the scene order; ``energy/kinetic|internal|contact|total`` [J/m2], ``momentum`` [kg/(m s)] per
@@ -19,6 +21,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import time
 from dataclasses import dataclass
 from functools import cache
@@ -75,7 +78,10 @@ class ResultsWriter:
     Frames are buffered and written in blocks: every ``flush_frames`` frames (1 = write
     and flush every frame) or when ``flush_seconds`` [s] of wall time have passed since
     the last flush, and by ``flush()``, ``complete()``, ``fail()``, ``close()`` and an
-    exception leaving the ``with`` block.
+    exception leaving the ``with`` block.  Until the first flush the file lives at
+    :attr:`temporary_path` (``.<name>.<pid>.tmp`` beside ``path``); the first flush,
+    once the file is readable, renames it onto ``path`` (atomic, same folder), replacing
+    a previous result only then.
     """
 
     def __init__(self, path, sim, scene_text: str = "", law: dict | None = None,
@@ -90,7 +96,10 @@ class ResultsWriter:
         self.flush_frames = int(flush_frames)
         self.flush_seconds = float(flush_seconds)
         self.path = str(path)
-        self.file = h5py.File(self.path, "w")
+        target = Path(self.path)
+        self.temporary_path = str(target.with_name(f".{target.name}.{os.getpid()}.tmp"))
+        self._published = False
+        self.file = h5py.File(self.temporary_path, "w")
         f = self.file
         f.attrs["scene"] = scene_text
         f.attrs["version"] = package_version()
@@ -143,6 +152,9 @@ class ResultsWriter:
             self.frames = b
         if self.file.id.valid:
             self.file.flush()
+            if not self._published:  # readable now: it may replace a previous result
+                os.replace(self.temporary_path, self.path)
+                self._published = True
         self._last_flush = time.monotonic()
 
     def write_frame(self, sim):
