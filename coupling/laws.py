@@ -25,6 +25,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -208,8 +209,15 @@ class RVELaw:
         return law_from_json(text)
 
     def save(self, path) -> Path:
+        """Write the law file: to ``.<name>.<pid>.tmp`` beside ``path``, then renamed onto
+        it, so an error or a kill mid-write leaves a previous file intact."""
         path = Path(path)
-        path.write_text(self.to_json() + "\n")
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            tmp.write_text(self.to_json() + "\n")
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
         return path
 
     @classmethod

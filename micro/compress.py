@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -266,12 +267,23 @@ class CompressionCurve:
     # ------------------------------------------------------------------ CSV
     def to_csv(self, path: str | Path) -> None:
         """CSV: '#' comment lines (the protocol; one '# provenance: {json}'), the header
-        row :data:`CSV_HEADER` (+ the scalar per-point statistics), one row a point."""
+        row :data:`CSV_HEADER` (+ the scalar per-point statistics), one row a point.
+
+        Written to ``.<name>.<pid>.tmp`` beside ``path`` and renamed onto it when
+        complete: an error or a kill mid-write leaves the previous file intact."""
         path = Path(path)
         extra = self._scalar_stats()
         prot = self.provenance.get("protocol") or {}
         desc = CompressionProtocol(**{k: prot[k] for k in ("deformation", "axis")
                                       if k in prot}).describe()
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            self._write_csv(tmp, extra, desc)
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
+
+    def _write_csv(self, path: Path, extra, desc: str) -> None:
         with path.open("w", newline="") as fh:
             fh.write("# micro-rve compression curve; SI units; pressure = -tr(sigma)/3, "
                      "positive in compression; stress Voigt xx,yy,zz,yz,xz,xy; "

@@ -104,3 +104,22 @@ def test_a_packing_file_that_is_not_a_packing_is_one_line_naming_it(tmp_path, ca
     pk.write_text(text)
     rc = main(["compress", str(pk), "--steps", "2", "--out", str(tmp_path / "c.csv")])
     one_line_error(capsys, rc, str(pk))
+
+
+def test_a_failed_law_write_keeps_the_previous_law_file(paths, monkeypatch):
+    from coupling import laws
+
+    curve, folder, _ = paths
+    out = folder / "law.json"
+    assert main(["fit", str(curve), "--kind", "chebyshev", "--order", "8",
+                 "--out", str(out)]) == 0
+    before = out.read_bytes()
+
+    def broken(self):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(laws.RVELaw, "to_json", broken)
+    assert main(["fit", str(curve), "--kind", "chebyshev", "--order", "6",
+                 "--out", str(out)]) == 2
+    assert out.read_bytes() == before
+    assert [p.name for p in folder.iterdir()] == ["law.json"]
