@@ -23,12 +23,16 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
+    from coupling.outpaths import check_output_file, check_output_folder
     from coupling.progress import progress
     from macro.results import ResultsWriter, read_results
     from macro.scene import build_simulation, load_scene, packaged_scene
     from macro.xdmf import write_xdmf
 
     base = None  # the folder law paths in the scene are relative to
+    check_output_file(args.out, "--out")
+    if args.plots:
+        check_output_folder(args.plots, "--plots")
     if args.scene is None:
         scene = packaged_scene("paper")
     elif not Path(args.scene).exists() and "/" not in args.scene and \
@@ -67,12 +71,12 @@ def run(args) -> int:
     except FloatingPointError as exc:
         import sys
 
-        xdmf = write_xdmf(args.out)
+        xdmf = _sidecar(args.out, write_xdmf)
         print(f"rve impact: run failed: {exc}; frames so far are in {args.out} ({xdmf})",
               file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        write_xdmf(args.out)  # the frames there are, for ParaView
+        _sidecar(args.out, write_xdmf)  # the frames there are, for ParaView
         raise
     wall = time.perf_counter() - wall
     xdmf = write_xdmf(args.out)
@@ -92,6 +96,13 @@ def run(args) -> int:
         for path in write_single_run_plots(res, args.plots):
             print(f"rve impact: wrote {path}")
     return 0
+
+
+def _sidecar(out, write_xdmf) -> str:
+    """The XDMF sidecar of a failed or interrupted run's file, if the file exists."""
+    if not Path(out).is_file():
+        return "no result file"
+    return write_xdmf(out)
 
 
 def write_single_run_plots(res, folder, profile_times=(24e-6, 72e-6, 96e-6)) -> list[str]:
