@@ -186,6 +186,9 @@ def test_rve_impact_with_a_law_file_equals_the_scene_route_bit_for_bit(bcc, tmp_
         sim.run(scene.run.t_end, scene.run.output_interval, writer=w)
     a, law_a = _datasets(out_cli)
     b, law_b = _datasets(out_scene)
+    # rve impact adds the XDMF sidecar's virtual views (group xdmf/, no data of their own)
+    assert any(k.startswith("xdmf/") for k in a)
+    a = {k: v for k, v in a.items() if not k.startswith("xdmf/")}
     assert sorted(a) == sorted(b)
     for name in a:
         assert np.array_equal(a[name], b[name]), name
