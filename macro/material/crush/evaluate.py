@@ -3,7 +3,10 @@
 A crush curve (RVE law) reaches the kernels as ``(kind, params)``: a kind code of
 ``macro.material.crush.kinds`` and a float64 params array whose layout the kind defines.
 Carroll-Holt kinds are evaluated by ``macro.material.crush.carroll_holt``, learned laws
-(tables, Chebyshev series, Eq. 64 polynomials) by ``macro.material.crush.learned``.
+(tables, Chebyshev series, Eq. 64 polynomials) by ``macro.material.crush.learned``, the
+peers' p-alpha laws by ``macro.material.crush.herrmann`` and ``macro.material.crush.jutzi``;
+the dynamic Carroll-Holt law answers with its static (quasi-static limit) curve, the
+epsilon-alpha model (no p(alpha) of its own) with NaN (``macro.material.crush.models``).
 """
 
 from __future__ import annotations
@@ -17,13 +20,23 @@ from macro.material.crush.carroll_holt import (
     ch_simple_dpdalpha,
     ch_simple_pressure,
 )
-from macro.material.crush.kinds import CH_ALPHA0, KIND_CH_FULL, KIND_CH_SIMPLE
+from macro.material.crush.herrmann import herrmann_alpha, herrmann_dpdalpha, herrmann_pressure
+from macro.material.crush.jutzi import jutzi_alpha, jutzi_dpdalpha, jutzi_pressure
+from macro.material.crush.kinds import (
+    CH_ALPHA0,
+    KIND_CH_FULL,
+    KIND_CH_SIMPLE,
+    KIND_HERRMANN,
+    KIND_JUTZI,
+    KIND_MODEL_FIRST,
+)
 from macro.material.crush.learned import (
     learned_alpha,
     learned_alpha0,
     learned_dpdalpha,
     learned_pressure,
 )
+from macro.material.crush.models import model_alpha, model_dpdalpha, model_pressure
 
 
 @hot
@@ -33,6 +46,12 @@ def crush_pressure(kind, params, alpha):
         return ch_simple_pressure(params, alpha)
     if kind == KIND_CH_FULL:
         return ch_full_pressure(params, alpha)
+    if kind == KIND_HERRMANN:
+        return herrmann_pressure(params, alpha)
+    if kind == KIND_JUTZI:
+        return jutzi_pressure(params, alpha)
+    if kind >= KIND_MODEL_FIRST:
+        return model_pressure(kind, params, alpha)
     return learned_pressure(kind, params, alpha)
 
 
@@ -43,6 +62,12 @@ def crush_alpha(kind, params, p):
         return ch_simple_alpha(params, p)
     if kind == KIND_CH_FULL:
         return ch_full_alpha(params, p)
+    if kind == KIND_HERRMANN:
+        return herrmann_alpha(params, p)
+    if kind == KIND_JUTZI:
+        return jutzi_alpha(params, p)
+    if kind >= KIND_MODEL_FIRST:
+        return model_alpha(kind, params, p)
     return learned_alpha(kind, params, p)
 
 
@@ -53,12 +78,18 @@ def crush_dpdalpha(kind, params, alpha):
         return ch_simple_dpdalpha(params, alpha)
     if kind == KIND_CH_FULL:
         return ch_full_dpdalpha(params, alpha)
+    if kind == KIND_HERRMANN:
+        return herrmann_dpdalpha(params, alpha)
+    if kind == KIND_JUTZI:
+        return jutzi_dpdalpha(params, alpha)
+    if kind >= KIND_MODEL_FIRST:
+        return model_dpdalpha(kind, params, alpha)
     return learned_dpdalpha(kind, params, alpha)
 
 
 @hot
 def crush_alpha0(kind, params):
     """Initial (unloaded) distension alpha0 [-] of the crush curve."""
-    if kind == KIND_CH_SIMPLE or kind == KIND_CH_FULL:
-        return params[CH_ALPHA0]
+    if kind == KIND_CH_SIMPLE or kind == KIND_CH_FULL or kind >= KIND_HERRMANN:
+        return params[CH_ALPHA0]  # slot 2 of every non-learned law
     return learned_alpha0(kind, params)
