@@ -32,6 +32,11 @@ from macro.material.porosity.algorithm1 import (
     ST_ALPHA,
     ST_DENSE,
 )
+from macro.material.porosity.models import (
+    is_porosity_model,
+    model_eos_params,
+    model_initial_state,
+)
 from macro.material.porosity.params import (
     porosity_initial_state,
     porous_eos_params,
@@ -152,9 +157,14 @@ def porous_point(material: PorousMaterial, law=None, heating="off", solver=None,
     if dense:  # build with CH, then switch the porosity row to the dense branch
         kind, law_params = KIND_CH_SIMPLE, material.crush_params()
     law_params = np.ascontiguousarray(law_params, dtype=np.float64)
-    ep = porous_eos_params(material.rho_s, material.alpha0, material.Q, material.q, kind,
-                           law_params, material.nu_s, solver=solver)
-    por0 = porosity_initial_state(ep, kind, law_params)
+    if is_porosity_model(kind):  # epsilon-alpha, ch_dynamic: no Eq. 30 fix, no tables
+        ep = model_eos_params(material.rho_s, material.alpha0, material.Q, material.q, kind,
+                              law_params, material.nu_s)
+        por0 = model_initial_state(ep, kind, law_params)
+    else:
+        ep = porous_eos_params(material.rho_s, material.alpha0, material.Q, material.q, kind,
+                               law_params, material.nu_s, solver=solver)
+        por0 = porosity_initial_state(ep, kind, law_params)
     rho0 = material.rho0
     if dense:
         ep = ep.copy()

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 from macro.jit import hot
+from macro.material.crush.kinds import KIND_MODEL_FIRST
 from macro.material.moduli import porous_shear_modulus
 from macro.material.porosity.algorithm1 import (
     EP_Q,
@@ -37,6 +38,7 @@ from macro.material.porosity.algorithm1 import (
     ST_VSMIN_PREV,
     porosity_update,
 )
+from macro.material.porosity.models import porosity_model_update
 from macro.material.strength import J2_EPS_P_RATE, J2_G, J2_G_N, J2_STATE_SIZE, j2_update
 from macro.material.tensor2 import det_block
 from macro.material.thermal import plastic_heating_increment, shock_heating_increment
@@ -85,7 +87,10 @@ def porous_update(params, state, F11, F12, F21, F22, F33, dt):
     ns = int(params[SP_J2_STATE])
     por = state[0:ns]
     alpha_n = por[ST_ALPHA]
-    p, K_t = porosity_update(ep, kind, law, J, por)
+    if kind >= KIND_MODEL_FIRST:  # epsilon-alpha, dynamic pore collapse: their own update
+        p, K_t = porosity_model_update(ep, kind, law, J, por, dt)
+    else:
+        p, K_t = porosity_update(ep, kind, law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return nan, nan, nan, nan, nan
     alpha = por[ST_ALPHA]
@@ -134,7 +139,12 @@ def porous_update_reference(params, state, F11, F12, F21, F22, F33, dt):
     ns = int(params[SP_J2_STATE])
     por, j2s = state[:ns], state[ns:]
     alpha_n = float(por[ST_ALPHA])
-    p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
+    if int(params[SP_KIND]) >= KIND_MODEL_FIRST:
+        from macro.material.porosity.models_reference import porosity_model_update_reference
+
+        p, K_t = porosity_model_update_reference(ep, int(params[SP_KIND]), law, J, por, dt)
+    else:
+        p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return (math.nan,) * 5
     alpha = float(por[ST_ALPHA])
