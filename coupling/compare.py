@@ -15,6 +15,7 @@ from pathlib import Path
 from coupling.executors import run_scenes
 from coupling.outcomes import OUTCOME_COLUMNS, csv_text, run_outcomes, write_table
 from coupling.resolve import BCC_RECIPE, derive_cached, is_recipe_text
+from coupling.resolve_peer import is_peer_value
 from macro.results import read_results
 from macro.scene import packaged_scene, parse_scene
 
@@ -80,8 +81,8 @@ def law_scene_value(value, laws_dir, cache_dir=None) -> str:
     """The scene's ``rve`` string for a law value: "ch", "ch_full", "dense" as they are;
     a law file as its absolute path; "bcc" / a recipe derived once (cache_dir) and given
     as its cached law file, so every scene (and worker) reads the same file."""
-    if value in ("ch", "ch_full", "dense"):
-        return value
+    if value in ("ch", "ch_full", "dense") or is_peer_value(value):
+        return value  # resolved per scene (macro, coupling.resolve_peer)
     if isinstance(value, dict) or is_recipe_text(value) or value == "bcc":
         _, path, _ = derive_cached(BCC_RECIPE if value == "bcc" else value,
                                    cache_dir if cache_dir is not None else laws_dir)

@@ -11,7 +11,11 @@ Laws:
 * :class:`CarrollHolt` (kinds 0/1, paper Eqs. 23-27), maths in ``macro/material/crush/carroll_holt.py``;
 * :class:`TabulatedLaw` (kind 2): monotone PCHIP of ``w = p**(1/e)`` over nodes;
 * :class:`ChebyshevLaw` (kind 3): Chebyshev series of ``w = p**(1/e)``;
-* :class:`PolynomialLaw` (kind 4): the monomial of paper Eq. 64, ``p = sum c_i alpha**i``.
+* :class:`PolynomialLaw` (kind 4): the monomial of paper Eq. 64, ``p = sum c_i alpha**i``;
+* the peers' laws and dynamic pore collapse, made from named parameters:
+  :class:`HerrmannLaw` (5), :class:`JutziLaw` (6), :class:`EpsilonAlphaLaw` (7, a porosity
+  model of the volumetric strain), :class:`DynamicCarrollHolt` (8, an ODE for alpha)
+  (docs/model/peer_laws.md, docs/model/dynamic_pore_collapse.md).
 
 A learned law is validated on construction (finite, ``w >= 0``, ``dw/dalpha <= 0``
 on a dense grid and at the nodes, ``p(alpha0) = 0``, domain inside ``[1, alpha0]``);
@@ -35,9 +39,13 @@ from macro.material.crush.kinds import (
     CH_ALPHA0,
     CH_MU_S,
     CH_Y,
+    KIND_CH_DYNAMIC,
     KIND_CH_FULL,
     KIND_CH_SIMPLE,
     KIND_CHEBYSHEV,
+    KIND_EPS_ALPHA,
+    KIND_HERRMANN,
+    KIND_JUTZI,
     KIND_NAMES,
     KIND_POLYNOMIAL,
     KIND_TABLE,
@@ -566,9 +574,215 @@ def _rescaled_provenance(law: RVELaw, alpha0_new: float) -> dict:
     return prov
 
 
-_CLASSES = {c.__name__: c for c in (CarrollHolt, TabulatedLaw, ChebyshevLaw, PolynomialLaw)}
+
+# ---------------------------------------------------------------------------------
+# the peers' laws (Herrmann, Jutzi, epsilon-alpha) and dynamic pore collapse
+
+
+class _ParametricLaw(RVELaw):
+    """A law made from named physical parameters (``PARAMETERS``) by a macro builder;
+    ``from_params`` rebuilds it from the primary slots (so a law file is re-validated),
+    ``rescaled`` rebuilds it at the new alpha0 (alpha0 is a parameter, as for
+    Carroll-Holt)."""
+
+    __slots__ = ()
+    KIND = -1
+    PARAMETERS: tuple = ()
+
+    @classmethod
+    def _build(cls, values: dict) -> np.ndarray:
+        raise NotImplementedError
+
+    @classmethod
+    def _primary(cls, params) -> dict:
+        raise NotImplementedError
+
+    def __init__(self, provenance: dict | None = None, **values):
+        unknown = sorted(set(values) - set(self.PARAMETERS))
+        if unknown:
+            raise ValueError(f"{type(self).__name__}: unknown parameter(s) {unknown}; allowed "
+                             f"{list(self.PARAMETERS)}")
+        params = self._build(values)
+        prov = {"law": self.KIND_NAME, **{k: _jsonable(v) for k, v in
+                                          self._primary(params).items()}}
+        prov.update(provenance or {})
+        self._set(self.KIND, params, prov)
+
+    @classmethod
+    def from_params(cls, params, provenance: dict | None = None):
+        law = cls(**cls._primary(np.asarray(params, dtype=np.float64)))
+        object.__setattr__(law, "provenance", dict(provenance or law.provenance))
+        return law
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return 1.0, self.alpha0
+
+    @property
+    def values(self) -> dict:
+        """The named parameters of the law (SI units)."""
+        return self._primary(self.params)
+
+    def rescaled(self, alpha0_new: float):
+        _check_alpha0(alpha0_new)
+        v = dict(self.values, alpha0=float(alpha0_new))
+        return type(self)(provenance=dict(self.provenance, rescaled_from_alpha0=self.alpha0),
+                          **v)
+
+    def _extra_json(self) -> dict:
+        return {"parameters": {k: _jsonable(v) for k, v in self.values.items()}}
+
+
+def _jsonable(v):
+    return float(v) if isinstance(v, float | np.floating | int | np.integer) and \
+        not isinstance(v, bool) else v
+
+
+class HerrmannLaw(_ParametricLaw):
+    """Herrmann's p-alpha (kind 5): alpha = 1 + (alpha0 - 1)((Ps - p)/(Ps - Pe))^n on
+    (Pe, Ps) (macro/material/crush/herrmann.py); Pe, Ps [Pa], n = 2 quadratic."""
+
+    __slots__ = ()
+    KIND = KIND_HERRMANN
+    KIND_NAME = "herrmann"
+    PARAMETERS = ("Pe", "Ps", "alpha0", "n")
+
+    @classmethod
+    def _build(cls, values):
+        from macro.material.crush.herrmann import herrmann_params
+
+        return herrmann_params(values.get("Pe"), values.get("Ps"), values.get("alpha0"),
+                               values.get("n", 2.0))
+
+    @classmethod
+    def _primary(cls, params):
+        return {"Pe": float(params[0]), "Ps": float(params[1]), "alpha0": float(params[2]),
+                "n": float(params[3])}
+
+
+class JutziLaw(_ParametricLaw):
+    """Jutzi's p-alpha (kind 6, Spheral's PalphaPorosity names): elastic branch below Pe
+    (c0, cS0, rho_s0), the two-term power law to Ps (Pt, alphat, n1, n2)
+    (macro/material/crush/jutzi.py). alphae is derived (fixed point of the elastic branch)."""
+
+    __slots__ = ()
+    KIND = KIND_JUTZI
+    KIND_NAME = "jutzi"
+    PARAMETERS = ("Pe", "Ps", "alpha0", "Pt", "alphat", "n1", "n2", "cS0", "c0", "rho_s0")
+
+    @classmethod
+    def _build(cls, values):
+        from macro.material.crush.jutzi import jutzi_params
+
+        return jutzi_params(values.get("Pe"), values.get("Ps"), values.get("alpha0"),
+                            values.get("cS0"), values.get("c0"), values.get("rho_s0"),
+                            Pt=values.get("Pt"), alphat=values.get("alphat"),
+                            n1=values.get("n1", 0.0), n2=values.get("n2", 2.0))
+
+    @classmethod
+    def _primary(cls, params):
+        from macro.material.crush.jutzi import (
+            JZ_ALPHAE,
+            JZ_ALPHAT,
+            JZ_C0,
+            JZ_CS0,
+            JZ_K0,
+            JZ_N1,
+            JZ_N2,
+            JZ_PT,
+        )
+
+        at = float(params[JZ_ALPHAT])
+        return {"Pe": float(params[0]), "Ps": float(params[1]), "alpha0": float(params[2]),
+                "Pt": float(params[JZ_PT]),
+                "alphat": None if at == float(params[JZ_ALPHAE]) else at,
+                "n1": float(params[JZ_N1]), "n2": float(params[JZ_N2]),
+                "cS0": float(params[JZ_CS0]), "c0": float(params[JZ_C0]),
+                "rho_s0": float(params[JZ_K0] / params[JZ_CS0] ** 2)}
+
+    @property
+    def alphae(self) -> float:
+        """alpha(Pe), the end of the elastic branch (derived)."""
+        from macro.material.crush.jutzi import JZ_ALPHAE
+
+        return float(self.params[JZ_ALPHAE])
+
+
+class EpsilonAlphaLaw(_ParametricLaw):
+    """Wuennemann-Collins epsilon-alpha (kind 7, Spheral's StrainPorosity names): alpha of
+    the volumetric strain (eps_e, eps_x, kappa; elastic c0/cS0)
+    (macro/material/porosity/strain.py). A porosity model, not a curve p(alpha):
+    ``pressure``/``alpha_of`` are refused; :meth:`alpha_of_strain` is its law."""
+
+    __slots__ = ()
+    KIND = KIND_EPS_ALPHA
+    KIND_NAME = "epsilon_alpha"
+    PARAMETERS = ("alpha0", "eps_e", "eps_x", "kappa", "c0", "cS0")
+
+    @classmethod
+    def _build(cls, values):
+        from macro.material.porosity.strain import eps_alpha_params
+
+        return eps_alpha_params(values.get("alpha0"), values.get("eps_e"),
+                                values.get("eps_x"), values.get("kappa"), values.get("c0"),
+                                values.get("cS0"))
+
+    @classmethod
+    def _primary(cls, params):
+        return {"alpha0": float(params[2]), "eps_e": float(params[0]),
+                "eps_x": float(params[1]), "kappa": float(params[3]), "c0": float(params[4]),
+                "cS0": float(params[5])}
+
+    def _refuse(self, *_):
+        raise ValueError("epsilon_alpha has no crush curve p(alpha): alpha is a function of "
+                         "the volumetric strain (use alpha_of_strain)")
+
+    pressure = dpdalpha = alpha_of = _refuse
+
+    def alpha_of_strain(self, eps):
+        """alpha at the volumetric strain eps = ln(v/v0) (scalar or array)."""
+        from macro.material.porosity.strain import eps_alpha_of_strain
+
+        e = np.asarray(eps, dtype=np.float64)
+        out = np.array([eps_alpha_of_strain(self.params, float(x))[0] for x in e.ravel()])
+        return float(out[0]) if e.ndim == 0 else out.reshape(e.shape)
+
+
+class DynamicCarrollHolt(_ParametricLaw):
+    """Dynamic Carroll-Holt pore collapse (kind 8): the static Carroll-Holt law
+    (``static`` = "ch_full" or "ch") with micro-inertia (pore radius a0 [m], matrix
+    density rho_s) and a viscous matrix (viscosity [Pa s]) (macro/material/porosity/
+    dynamic.py). Its crush-curve methods are the static law's (its quasi-static limit)."""
+
+    __slots__ = ()
+    KIND = KIND_CH_DYNAMIC
+    KIND_NAME = "ch_dynamic"
+    PARAMETERS = ("mu_s", "Y", "alpha0", "pore_radius", "viscosity", "rho_s", "static")
+
+    @classmethod
+    def _build(cls, values):
+        from macro.material.crush.models import ch_dynamic_params
+
+        return ch_dynamic_params(values.get("mu_s"), values.get("Y"), values.get("alpha0"),
+                                 values.get("pore_radius"), values.get("viscosity"),
+                                 values.get("rho_s"), static=values.get("static", "ch_full"))
+
+    @classmethod
+    def _primary(cls, params):
+        from macro.material.crush.models import DY_A0, DY_ETA, DY_RHO_S, DY_STATIC
+
+        return {"mu_s": float(params[0]), "Y": float(params[1]), "alpha0": float(params[2]),
+                "pore_radius": float(params[DY_A0]), "viscosity": float(params[DY_ETA]),
+                "rho_s": float(params[DY_RHO_S]),
+                "static": "ch" if int(params[DY_STATIC]) == KIND_CH_SIMPLE else "ch_full"}
+
+
+PEER_LAWS = (HerrmannLaw, JutziLaw, EpsilonAlphaLaw, DynamicCarrollHolt)
+"""The parametric laws of the peers and the dynamic law, by their ``KIND_NAME``."""
+_CLASSES = {c.__name__: c for c in (CarrollHolt, TabulatedLaw, ChebyshevLaw, PolynomialLaw,
+                                    *PEER_LAWS)}
 _BY_KIND = {KIND_TABLE: TabulatedLaw, KIND_CHEBYSHEV: ChebyshevLaw,
-            KIND_POLYNOMIAL: PolynomialLaw}
+            KIND_POLYNOMIAL: PolynomialLaw, **{c.KIND: c for c in PEER_LAWS}}
 
 
 def law_from_json(text: str) -> RVELaw:

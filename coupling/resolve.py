@@ -5,6 +5,9 @@
 :func:`make_resolver`). ``value`` is one of
 
 * a law file path (JSON, :func:`coupling.laws.load_law`);
+* a peer law or dynamic pore collapse, by name (:data:`PEER_NAMES`: "herrmann", "jutzi",
+  "epsilon_alpha", "ch_dynamic") or as a table ``{law = "ch_dynamic", viscosity = 10.0}``
+  (:mod:`coupling.resolve_peer`);
 * ``"bcc"``: the paper's BCC law (Section 5.1) derived on demand by our DEM
   (:data:`BCC_RECIPE`: kappa = 530 MPa, m = 3, 6th-order polynomial, Eq. 64);
 * a packing recipe: a dict (a scene's ``rve`` written as a TOML table,
@@ -37,6 +40,7 @@ import numpy as np
 
 from coupling.fit import fit_law
 from coupling.laws import load_law
+from coupling.resolve_peer import PEER_NAMES, is_peer_value, peer_law
 from macro.material.build import resolve_law as macro_resolve
 from micro.compress import CompressionProtocol, compress
 from micro.contact import SimilarityLaw
@@ -217,7 +221,8 @@ def load_any_law(value, cache_dir=None):
     path = Path(value)
     if not path.is_file():
         raise FileNotFoundError(f"rve = {str(value)!r}: not 'ch', 'ch_full', 'dense', 'bcc', "
-                                "a packing recipe '{...}' nor an existing law file")
+                                f"one of {PEER_NAMES}, a packing recipe '{{...}}' nor an "
+                                "existing law file")
     return load_law(path), {"source": "file", "file": str(path)}
 
 
@@ -232,7 +237,10 @@ def resolve_law(value, material, cache_dir=None):
     """
     if value in ("ch", "ch_full", "dense"):
         return macro_resolve(value, material)
-    law, info = load_any_law(value, cache_dir)
+    if is_peer_value(value):  # herrmann, jutzi, epsilon_alpha, ch_dynamic (coupling.resolve_peer)
+        law, info = peer_law(value, material)
+    else:
+        law, info = load_any_law(value, cache_dir)
     a0_mat = float(material.alpha0)
     info = dict(info, law_class=type(law).__name__, law_alpha0=float(law.alpha0))
     if abs(law.alpha0 - a0_mat) > 1e-9 * a0_mat:

@@ -8,6 +8,7 @@
 when run), ``fig34_bulk_porosity.png`` and ``fig40_compaction_vs_velocity.png``.
 
 A law is "ch", "ch_full", "dense", "bcc" (the paper's BCC law, derived by our DEM),
+a peer law or dynamic pore collapse ("herrmann", "jutzi", "epsilon_alpha", "ch_dynamic"),
 a law file (JSON) or a packing recipe ``{lattice = 'bcc', kappa = 530e6, m = 3}``
 (coupling.resolve); ``name=value`` names it in the table and legends.
 """
@@ -15,6 +16,8 @@ a law file (JSON) or a packing recipe ``{lattice = 'bcc', kappa = 530e6, m = 3}`
 from __future__ import annotations
 
 from pathlib import Path
+
+from coupling.resolve_peer import PEER_NAMES
 
 
 def add_arguments(parser):
@@ -73,7 +76,7 @@ def named_laws(entries: list[str]) -> dict:
         elif e.startswith("{"):
             n_recipe += 1
             name, value = f"recipe{n_recipe}", e
-        elif e in ("ch", "ch_full", "dense", "bcc"):
+        elif e in ("ch", "ch_full", "dense", "bcc", *PEER_NAMES):
             name, value = e, e
         else:
             name, value = Path(e).stem, e
