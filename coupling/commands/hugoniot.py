@@ -4,7 +4,9 @@ Computes, for a porous material of the library (default ``nial_30_70``) at the g
 TMD: the dense Hugoniot (Eq. 3), the porous Hugoniot along the simplified
 Carroll-Holt loading curve without and with the low-pressure fix (Eqs. 12, 26, 30),
 the same with the full Carroll-Holt law and the fix, and alpha(p) of both
-Carroll-Holt laws (Fig. 17).  Prints a short table (or the curves as JSON with
+Carroll-Holt laws (Fig. 17); with ``--laws herrmann,jutzi,epsilon_alpha,ch_dynamic`` also
+the crush curves and Hugoniots of the peers' laws and of dynamic pore collapse with their
+defaults for the material (coupling.peer_hugoniot, docs/model/peer_laws.md).  Prints a short table (or the curves as JSON with
 ``--format json``) and, with ``--out DIR``, writes ``us_up.png`` (Figs. 5-6),
 ``p_v.png`` and ``alpha_p.png`` (Fig. 17) and ``hugoniot.json`` into DIR.
 """
@@ -39,6 +41,9 @@ def add_arguments(parser):
                         help="points per curve (default 200)")
     parser.add_argument("--p-max", type=float, default=10e9,
                         help="highest Hugoniot pressure [Pa] (default 10e9)")
+    parser.add_argument("--laws", default="",
+                        help="comma-separated peer laws to add: herrmann, jutzi, "
+                             "epsilon_alpha, ch_dynamic (their defaults for the material)")
 
 
 def _curve_dict(c):
@@ -53,8 +58,22 @@ def _fix_dict(fix):
             "U_s_star": fix.us_star, "active": fix.active}
 
 
-def compute(material, tmd, n=200, p_max=10e9):
-    """All curves of the command as a JSON-ready dict (SI units)."""
+def peer_laws_of(names, material, alpha0):
+    """{name: RVE law} of the peer law names (coupling.resolve_peer), at alpha0."""
+    from coupling.resolve_peer import PEER_NAMES, peer_law
+
+    out = {}
+    for name in names:
+        if name not in PEER_NAMES:
+            raise ValueError(f"laws: {name!r} is out of range; allowed {', '.join(PEER_NAMES)}")
+        law, _ = peer_law(name, material)
+        out[name] = law if abs(law.alpha0 - alpha0) <= 1e-12 * alpha0 else law.rescaled(alpha0)
+    return out
+
+
+def compute(material, tmd, n=200, p_max=10e9, laws=()):
+    """All curves of the command as a JSON-ready dict (SI units); ``laws``: peer law
+    names whose crush curves and Hugoniots are added under ``curves`` and ``alpha_p``."""
     alpha0 = 1.0 / tmd
     mu, Y = material.mu_s, material.Y
     params = material.crush_params(alpha0)
@@ -77,6 +96,16 @@ def compute(material, tmd, n=200, p_max=10e9):
     alpha_p = {"p": p_grid.tolist(),
                "ch_simple": [crush_alpha(KIND_CH_SIMPLE, params, float(p)) for p in p_grid],
                "ch_full": [crush_alpha(KIND_CH_FULL, params, float(p)) for p in p_grid]}
+    if laws:
+        from coupling.peer_hugoniot import peer_crush_curve, peer_hugoniot
+
+        for name, law in peer_laws_of(laws, material, alpha0).items():
+            c = peer_hugoniot(law, material, n=n, p_max=p_max)
+            for field in ("p", "u_p", "U_s", "v"):
+                if not np.all(np.isfinite(getattr(c, field))):
+                    raise FloatingPointError(f"non-finite {field} on the {name} Hugoniot")
+            curves[name] = c
+            alpha_p[name] = peer_crush_curve(law, material, p_grid).tolist()
     return {
         "material": material.name, "tmd": tmd, "alpha0": alpha0,
         "rho_s": material.rho_s, "rho0": tmd * material.rho_s, "Q": material.Q,
@@ -89,6 +118,9 @@ def compute(material, tmd, n=200, p_max=10e9):
         "alpha_p": alpha_p,
         "units": {"p": "Pa", "v": "m3/kg", "u_p": "m/s", "U_s": "m/s", "rho": "kg/m3"},
     }
+
+
+_BUILTIN = ("dense", "porous", "porous_fix", "porous_full_fix")
 
 
 def _table(res):
@@ -109,7 +141,8 @@ def _table(res):
     lines.append("")
     lines.append(f"  {'curve':<16}{'p [MPa]':>10}{'v [m3/kg]':>13}{'alpha':>9}"
                  f"{'u_p [m/s]':>11}{'U_s [m/s]':>11}")
-    for name in ("dense", "porous", "porous_fix"):
+    for name in ("dense", "porous", "porous_fix", *(k for k in res["curves"]
+                                                    if k not in _BUILTIN)):
         c = res["curves"][name]
         n = len(c["p"])
         for i in sorted({1, n // 8, n // 4, n // 2, n - 1}):
@@ -129,6 +162,10 @@ def _plots(res, out):
               "porous": ("C3--", "porous, CH simplified, no fix (Fig. 5)"),
               "porous_fix": ("C0-", "porous, CH simplified, with fix (Fig. 6)"),
               "porous_full_fix": ("C2:", "porous, CH full, with fix")}
+    peer_styles = {"herrmann": ("C4-.", "Herrmann p-alpha"), "jutzi": ("C5-.", "Jutzi p-alpha"),
+                   "epsilon_alpha": ("C6-.", "epsilon-alpha"),
+                   "ch_dynamic": ("C7-.", "ch_dynamic (static limit)")}
+    styles.update({k: v for k, v in peer_styles.items() if k in cv})
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for k, (st, lab) in styles.items():
         ax.plot(cv[k]["u_p"], np.asarray(cv[k]["U_s"]) / 1e3, st, label=lab)
@@ -155,6 +192,9 @@ def _plots(res, out):
     p = np.asarray(ap["p"]) / 1e6
     ax.plot(p, ap["ch_simple"], "C0-", label="Carroll-Holt simplified (Eq. 26)")
     ax.plot(p, ap["ch_full"], "C1--", label="Carroll-Holt full (Eq. 23)")
+    for k, (st, lab) in peer_styles.items():
+        if k in ap:
+            ax.plot(p, ap[k], st, label=lab)
     ax.axvline(res["p_crit"] / 1e6, color="0.5", lw=0.8, label="$p_{crit}$ (Eq. 27)")
     ax.set_xlabel("pressure $p$ [MPa]")
     ax.set_ylabel(r"distension $\alpha$")
@@ -177,7 +217,8 @@ def run(args) -> int:
         raise ValueError(f"points = {args.points} is out of range; allowed >= 20")
     if not (math.isfinite(args.p_max) and args.p_max > 0):
         raise ValueError(f"p_max = {args.p_max} Pa is out of range; allowed > 0")
-    res = compute(material, tmd, n=args.points, p_max=args.p_max)
+    laws = [x.strip() for x in args.laws.split(",") if x.strip()]
+    res = compute(material, tmd, n=args.points, p_max=args.p_max, laws=laws)
     if args.out is not None:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
