@@ -63,5 +63,5 @@ def test_rve_hugoniot_draws_the_peer_laws_and_refuses_unknown_names(capsys, tmp_
     for name in ("herrmann", "epsilon_alpha"):
         assert len(r["curves"][name]["U_s"]) == 30 and len(r["alpha_p"][name]) == 30
         assert r["alpha_p"][name][0] == pytest.approx(MAT.alpha0, rel=1e-6)
-    with pytest.raises(ValueError, match="laws: 'p_alpha' is out of range"):
-        main(["hugoniot", "--points", "30", "--laws", "p_alpha"])
+    assert main(["hugoniot", "--points", "30", "--laws", "p_alpha"]) == 2
+    assert "laws: 'p_alpha' is out of range" in capsys.readouterr().err
