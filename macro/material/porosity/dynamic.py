@@ -25,7 +25,8 @@ J <= J_un = alpha/alpha0, Eq. 52 (K(phi) (J_un/J - 1)) in tension. Pores only cl
 
 Integration: backward Euler on (alpha, alpha_dot) over m sub-steps of the solver step
 with J linear in time; each sub-step solves one scalar equation R(alpha') = 0 for the
-new alpha by a bracketed Illinois iteration on [1 + dense_tol, alpha_k]; R(alpha_k) <= 0
+new alpha by an Illinois iteration on a bracket grown from alpha_k downwards in steps of
+4x (from the explicit predictor's distance, down to 1 + dense_tol); R(alpha_k) <= 0
 holds the pore (the constraint). L-stable: a0 = eta = 0 gives R = Pi - p_s, the static
 law exactly (Algorithm 1 without the fix), and a dynamic time scale far below the step
 relaxes to it with the exact steady lag. m = ceil(DY_RES dt / tau) (tau the slower
@@ -192,16 +193,30 @@ def _substep(ep, law, J, alpha_k, u_k, h):
     lo = 1.0 + ep[EP_DENSE_TOL]
     if lo >= alpha_k:
         return 1.0, (1.0 - alpha_k) / h, 0, 0
-    r_lo = _residual(ep, law, J, lo, alpha_k, u_k, h)
-    if not (r_lo < 0.0):
-        return 1.0, (1.0 - alpha_k) / h, 0, 0
-    a = lo
+    # bracket from above: steps of 4x from the explicit predictor's distance (the
+    # residual spans decades towards alpha = 1, where a regula falsi on [lo, alpha_k]
+    # creeps); the last step is the full bracket down to lo
     b = alpha_k
-    fa = r_lo
     fb = r_hi
+    d = max(-u_k * h, 1e-6 * (alpha_k - 1.0))
+    it = 0
+    while True:
+        a = alpha_k - d
+        if a <= lo:
+            a = lo
+        fa = _residual(ep, law, J, a, alpha_k, u_k, h)
+        it += 1
+        if fa < 0.0 or a == lo:
+            break
+        if fa != fa:
+            return alpha_k, u_k, it, STATUS_NONFINITE
+        b = a
+        fb = fa
+        d *= 4.0
+    if not (fa < 0.0):  # closes within the sub-step
+        return 1.0, (1.0 - alpha_k) / h, it, 0
     tol = law[DY_RTOL] * (alpha_k - 1.0) + 1e-15
     side = 0
-    it = 0
     x = b
     while b - a > tol:
         it += 1
