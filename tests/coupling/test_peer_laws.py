@@ -79,3 +79,13 @@ def test_resolve_law_gives_the_kernels_the_law_kind_and_params():
 def test_bad_scene_values_are_refused_naming_the_key(value, match):
     with pytest.raises(ValueError, match=match):
         peer_law(value, MAT)
+
+
+def test_rve_compare_passes_the_peer_laws_on_by_name_and_as_tables():
+    from coupling.commands.compare import named_laws
+    from coupling.compare import law_scene_value
+
+    assert named_laws(["ch", "herrmann", "ch_dynamic"]) == {
+        "ch": "ch", "herrmann": "herrmann", "ch_dynamic": "ch_dynamic"}
+    for value in ("jutzi", "epsilon_alpha", {"law": "ch_dynamic", "viscosity": 1.0}):
+        assert law_scene_value(value, laws_dir=None) == value
