@@ -199,7 +199,10 @@ and outcomes as in docs/stability.md (baseline: {baseline}); each row replaces t
 specimen's law by a peer law (defaults of coupling/peer_defaults.py) or by `ch_dynamic`
 with the pore radius a0 [m] and matrix viscosity eta [Pa s] from tiny to large (tables of
 coupling/resolve_peer.py), some at the ends of the velocity range. Wall times on a
-shared 2-core machine (load average {load}), indicative only.
+shared 2-core machine (load average {load}), indicative only. At 1000 m/s the default
+contact stiffness is too soft for every law (the baseline `ch` included: on this code it
+stops the same way at step 3536, while docs/stability.md, generated earlier, lists it as
+complete).
 
 """
 
