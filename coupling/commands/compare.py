@@ -22,7 +22,8 @@ from coupling.resolve_peer import PEER_NAMES
 
 def add_arguments(parser):
     parser.add_argument("--laws", required=True,
-                        help="comma-separated laws: ch, ch_full, bcc, law files (JSON), "
+                        help="comma-separated laws: ch, ch_full, bcc, herrmann, jutzi, "
+                             "epsilon_alpha, ch_dynamic, law files (JSON), "
                              "recipes {...}; optionally name=value")
     parser.add_argument("--velocities", default="52,101,112,130,139",
                         help="impact velocities [m/s], comma-separated (default: the paper's)")

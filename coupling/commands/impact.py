@@ -17,7 +17,8 @@ def add_arguments(parser):
                         help="lateral relaxation beta_c of the porous bodies (Eq. 65)")
     parser.add_argument("--elements", type=int, help="elements of the porous bodies")
     parser.add_argument("--sigma0", type=float, help="macroscopic yield sigma_0 [Pa]")
-    parser.add_argument("--rve", help="RVE law: ch, ch_full, dense, bcc, a law file (JSON) or a packing recipe")
+    parser.add_argument("--rve", help="RVE law: ch, ch_full, dense, bcc, herrmann, jutzi, "
+                        "epsilon_alpha, ch_dynamic, a law file (JSON) or a packing recipe")
     parser.add_argument("--out", default="run.h5", help="result file (HDF5) [run.h5]")
     parser.add_argument("--plots", default=None, help="folder for the single-run plots")
 
