@@ -135,4 +135,6 @@ def jsonable(obj):
         return x if math.isfinite(x) else None
     if isinstance(obj, np.integer):
         return int(obj)
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
     return obj

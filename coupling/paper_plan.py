@@ -35,7 +35,8 @@ class PaperConfig:
     [m/s]: Fig. 20 (the paper studies sigma_0 at 52 m/s; 130 m/s is a second panel);
     betas: Figs. 35-36 at 130 m/s; beta_relaxed: Figs. 37-41; elements (projectile,
     plunger, specimen): None = the packaged scene's meshes; t_end [s]: None = the scene's
-    150 us.
+    150 us; low_pressure: the specimen's low-pressure kinematics (scene key
+    ``low_pressure``, "paper" or "pores"; docs/model/porosity.md).
     """
 
     velocities: tuple = PAPER_VELOCITIES
@@ -50,6 +51,8 @@ class PaperConfig:
     t_end: float | None = None
     output_interval: float | None = None
     name: str = "full"
+    low_pressure: str = "paper"
+    quasi3d_elements: tuple = (40, 80)
 
     def nearest(self, v) -> float:
         """The run velocity closest to ``v`` (the quick plan lacks some of the paper's)."""
@@ -59,7 +62,8 @@ class PaperConfig:
 FULL = PaperConfig()
 QUICK = PaperConfig(velocities=(52.0, 130.0), fig31_extra=(), sigma0s=(90e6, 120e6),
                     sigma0_velocities=(52.0,), betas=(0.0, 0.375), elements=(32, 8, 16),
-                    hugoniot_points=60, lammps_check=False, t_end=100e-6, name="quick")
+                    hugoniot_points=60, lammps_check=False, t_end=100e-6, name="quick",
+                    quasi3d_elements=(2, 16))
 
 
 def base_scene(cfg: PaperConfig) -> Scene:
@@ -76,6 +80,8 @@ def base_scene(cfg: PaperConfig) -> Scene:
         changes["t_end"] = float(cfg.t_end)
     if cfg.output_interval is not None:
         changes["output_interval"] = float(cfg.output_interval)
+    if cfg.low_pressure != "paper":
+        changes["low_pressure"] = cfg.low_pressure
     return scene.edit(changes)
 
 

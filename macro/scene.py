@@ -7,6 +7,7 @@ output_interval = 0.5e-6  # s
 dt_safety = 0.8           # optional, 0 < s <= 1
 dt = 1e-9                 # optional fixed step [s]; refused if above the stable step
 area = 4e-5               # optional A0 [m2]
+subcycle = false          # optional: coarse and fine time-step groups (docs/model/solver.md)
 
 [[body]]                  # bodies in the order of impact, laid end to end
 name = "projectile"
@@ -19,14 +20,17 @@ record = ["stress_xx"]    # optional element fields to write
 
 [[contact]]               # optional; default: every consecutive pair
 between = ["projectile", "plunger"]
-stiffness = 1e16          # N/m3
+kind = "penalty"          # optional: "penalty" (default) or "tie"
+stiffness = 1e16          # N/m3, or "auto" (as stiff as the stiffer adjacent element)
 ```
 
 Porous bodies also take ``rve`` ("ch" Carroll-Holt, "ch_full", "dense", or anything a
 caller-supplied resolver understands, e.g. a law file; or a non-empty table of scalars,
 handed to the resolver as a dict, e.g. a packing recipe for ``coupling.resolve``, written
 ``[body.rve]`` after the body's ``[[body]]`` line or inline ``rve = {lattice = "bcc"}``),
-``beta_c``, ``heating`` ("off" | "plastic" | "shock" | "all"), ``porosity_solver``
+``beta_c``, ``heating`` ("off" | "plastic" | "shock" | "all"), ``low_pressure`` ("paper",
+the default, or "pores": the kinematics of the low-pressure branch of Algorithm 1,
+docs/model/porosity.md), ``porosity_solver``
 ("table", the default: PCHIP tables of the loading branch; or "solve": a bracketed solve
 of Algorithm 1 per update), ``n_table`` (knots of those tables, only with
 ``porosity_solver = "table"``) and ``fixed_end`` ("none" | "front" | "back"). Any other
@@ -55,7 +59,13 @@ import tomli_w
 from macro.bar.bodies import DEFAULT_VISCOSITY, FIXED_ENDS
 from macro.bar.solver import DEFAULT_AREA_M2, DEFAULT_DT_SAFETY
 from macro.material.library import PorousMaterial, get_material
-from macro.material.porosity.params import MODES, N_TABLE_DEFAULT, N_TABLE_MAX, N_TABLE_MIN
+from macro.material.porosity.params import (
+    LOW_PRESSURE,
+    MODES,
+    N_TABLE_DEFAULT,
+    N_TABLE_MAX,
+    N_TABLE_MIN,
+)
 from macro.material.porous import HEATING_FLAGS
 
 K1_DEFAULT = 1e16
@@ -63,16 +73,18 @@ K1_DEFAULT = 1e16
 K2_DEFAULT = 1e14
 """Plunger-specimen penalty stiffness [N/m3] (Section 4.1)."""
 
-RUN_KEYS = ("t_end", "output_interval", "dt_safety", "dt", "area")
+RUN_KEYS = ("t_end", "output_interval", "dt_safety", "dt", "area", "subcycle")
 BODY_KEYS = ("name", "length", "elements", "velocity", "material", "rve", "beta_c",
-             "viscosity", "heating", "porosity_solver", "n_table", "fixed_end", "record")
-POROUS_KEYS = ("rve", "heating", "porosity_solver", "n_table")
-CONTACT_KEYS = ("between", "stiffness")
+             "viscosity", "heating", "low_pressure", "porosity_solver", "n_table", "fixed_end",
+             "record")
+POROUS_KEYS = ("rve", "heating", "low_pressure", "porosity_solver", "n_table")
+CONTACT_KEYS = ("between", "kind", "stiffness")
+CONTACT_KINDS = ("penalty", "tie")
 HEATING = tuple(HEATING_FLAGS)
 POROSITY_SOLVER_DEFAULT = "table"
 
 EDIT_KEYS = ("velocity", "law", "rve", "beta_c", "sigma_0", "elements", "heating",
-             "porosity_solver", "mesh", "stiffness", "t_end", "output_interval", "dt_safety",
+             "low_pressure", "porosity_solver", "mesh", "stiffness", "t_end", "output_interval", "dt_safety",
              "dt", "area")
 """Keys of :func:`edit_scene` besides ``run.<key>``, ``body.<name>.<key>`` and
 ``contact.<a>__<b>.stiffness``."""
@@ -140,13 +152,15 @@ def _material_fields(material):
 @dataclass(frozen=True)
 class RunSpec:
     """``[run]``: t_end and output_interval [s]; dt_safety (0 < s <= 1) on the stable
-    step; dt [s] a fixed step (None: adaptive); area [m2] the common cross-section A0."""
+    step; dt [s] a fixed step (None: adaptive); area [m2] the common cross-section A0;
+    subcycle: multi-time-stepping of coarse and fine body groups (not with dt)."""
 
     t_end: float
     output_interval: float
     dt_safety: float = DEFAULT_DT_SAFETY
     dt: float | None = None
     area: float = DEFAULT_AREA_M2
+    subcycle: bool = False
 
     @classmethod
     def from_data(cls, data: dict) -> RunSpec:
@@ -166,7 +180,13 @@ class RunSpec:
         dt = data.get("dt")
         dt = None if dt is None else _num("[run]", "dt", dt, 0.0)
         area = _num("[run]", "area", data.get("area", DEFAULT_AREA_M2), 0.0)
-        return cls(t_end, oi, dt_safety, dt, area)
+        subcycle = data.get("subcycle", False)
+        if not isinstance(subcycle, bool):
+            raise ValueError(f"[run]: subcycle = {subcycle!r}; allowed true or false")
+        if subcycle and dt is not None:
+            raise ValueError(f"[run]: subcycle = true with dt = {dt} s; allowed one of them "
+                             "(a fixed step is one group)")
+        return cls(t_end, oi, dt_safety, dt, area, subcycle)
 
     def to_data(self) -> dict:
         d = {"t_end": self.t_end, "output_interval": self.output_interval,
@@ -174,6 +194,8 @@ class RunSpec:
         if self.dt is not None:
             d["dt"] = self.dt
         d["area"] = self.area
+        if self.subcycle:
+            d["subcycle"] = True
         return d
 
 
@@ -181,8 +203,8 @@ class RunSpec:
 class BodySpec:
     """One ``[[body]]``: the scene keys (SI units) and the material's field overrides.
 
-    Porous-only keys (``rve``, ``heating``, ``porosity_solver``, ``n_table``) are None for
-    other materials. ``material_obj`` is the library material with the overrides applied
+    Porous-only keys (``rve``, ``heating``, ``low_pressure``, ``porosity_solver``,
+    ``n_table``) are None for other materials. ``material_obj`` is the library material with the overrides applied
     (validated on construction); ``rve`` is a str or a dict (a recipe table).
     """
 
@@ -198,6 +220,7 @@ class BodySpec:
     overrides: dict = field(default_factory=dict)
     rve: str | dict | None = None
     heating: str | None = None
+    low_pressure: str | None = None
     porosity_solver: str | None = None
     n_table: int | None = None
     material_obj: object = field(default=None, compare=False, repr=False)
@@ -239,6 +262,8 @@ class BodySpec:
         if porous:
             kw["rve"] = _check_rve(where, b.get("rve", "ch"))
             kw["heating"] = _choice(where, "heating", b.get("heating", "off"), HEATING)
+            kw["low_pressure"] = _choice(where, "low_pressure", b.get("low_pressure", "paper"),
+                                         LOW_PRESSURE)
             kw["porosity_solver"] = _choice(where, "porosity_solver",
                                             b.get("porosity_solver", POROSITY_SOLVER_DEFAULT),
                                             MODES)
@@ -274,6 +299,8 @@ class BodySpec:
         d["viscosity"] = self.viscosity
         if self.porous:
             d["heating"] = self.heating
+            if self.low_pressure != "paper":
+                d["low_pressure"] = self.low_pressure  # the default is left out (same hash)
             d["porosity_solver"] = self.porosity_solver
             if self.n_table is not None and self.n_table != N_TABLE_DEFAULT:
                 d["n_table"] = self.n_table  # the default is left out: it hashes alike
@@ -285,18 +312,23 @@ class BodySpec:
 
 @dataclass(frozen=True)
 class ContactSpec:
-    """One ``[[contact]]``: the two consecutive bodies (behind, ahead) and the penalty
-    stiffness K [N/m3]."""
+    """One ``[[contact]]``: the two consecutive bodies (behind, ahead), the kind
+    ("penalty" or "tie") and the penalty stiffness K [N/m3] or "auto" (unused by a tie)."""
 
     between: tuple[str, str]
-    stiffness: float
+    stiffness: float | str
+    kind: str = "penalty"
 
     @property
     def key(self) -> str:
         return f"{self.between[0]}__{self.between[1]}"
 
     def to_data(self) -> dict:
-        return {"between": list(self.between), "stiffness": self.stiffness}
+        d = {"between": list(self.between)}
+        if self.kind != "penalty":
+            d["kind"] = self.kind
+        d["stiffness"] = self.stiffness
+        return d
 
 
 @dataclass(frozen=True)
@@ -350,7 +382,7 @@ def scene_from_data(data: dict, source: str = "") -> Scene:
     raw_run = data.get("run", {})
     if not isinstance(raw_run, dict):
         raise ValueError(f"[run] = {raw_run!r}; allowed a table")
-    run = RunSpec.from_data(raw_run)
+    run = RunSpec.from_data({k: v for k, v in raw_run.items() if k != "geometry"})
     raw_bodies = data.get("body", [])
     if not isinstance(raw_bodies, list) or not raw_bodies:
         raise ValueError("scene has no [[body]]")
@@ -388,9 +420,14 @@ def scene_from_data(data: dict, source: str = "") -> Scene:
         if (a, bname) in [c.between for c in contacts]:
             raise ValueError(f"[[contact]] between {list(pair)}: declared twice")
         porous = any(bodies[names.index(n)].porous for n in pair)
+        where = f"[[contact]] {a}__{bname}"
+        kind = rc.get("kind", "penalty")
+        if kind not in CONTACT_KINDS:
+            raise ValueError(f"{where}: kind = {kind!r}; allowed {list(CONTACT_KINDS)}")
         K = rc.get("stiffness", K2_DEFAULT if porous else K1_DEFAULT)
-        contacts.append(ContactSpec((a, bname), _num(f"[[contact]] {a}__{bname}", "stiffness",
-                                                     K, 0.0)))
+        if K != "auto":
+            K = _num(where, "stiffness", K, 0.0)
+        contacts.append(ContactSpec((a, bname), K, kind))
     return Scene(run=run, bodies=tuple(bodies), contacts=tuple(contacts), source=source)
 
 
@@ -402,6 +439,13 @@ def parse_scene(text: str) -> Scene:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"scene is not valid TOML: {exc}") from None
+    # [2D hook] [run] geometry: "bar" (default) = this 1D parser; "plane_strain",
+    # "axisymmetric" -> macro.plane.scene (which imports nothing from this module)
+    run = data.get("run")
+    if isinstance(run, dict) and run.get("geometry", "bar") != "bar":
+        from macro.plane.scene import parse_plane_scene
+
+        return parse_plane_scene(text)
     return scene_from_data(data, source=text)
 
 
@@ -450,7 +494,7 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
 
     Keys (values in SI units; None removes a key, i.e. restores its default):
     ``velocity`` of the first body; ``law`` (or ``rve``), ``beta_c``, ``sigma_0``,
-    ``elements``, ``heating``, ``porosity_solver`` of every porous body; ``mesh`` a factor
+    ``elements``, ``heating``, ``low_pressure``, ``porosity_solver`` of every porous body; ``mesh`` a factor
     on every body's element count (rounded, >= 1; applied first, so that ``elements``
     wins for porous bodies); ``stiffness`` of every contact; ``t_end``,
     ``output_interval``, ``dt_safety``, ``dt``, ``area`` and ``run.<key>`` of ``[run]``
@@ -486,7 +530,7 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
         if key == "velocity":
             put(bodies[0], "velocity", value)
         elif key in ("law", "rve", "beta_c", "sigma_0", "elements", "heating",
-                     "porosity_solver"):
+                     "low_pressure", "porosity_solver"):
             for b in need_porous(key):
                 put(b, "rve" if key == "law" else key, value)
                 if key == "porosity_solver" and value != "table":
@@ -520,10 +564,11 @@ def edit_scene(scene: Scene, changes: dict) -> Scene:
             rest = key[8:]
             pair, _, ckey = rest.rpartition(".")
             match = [c for c in contacts if f"{c['between'][0]}__{c['between'][1]}" == pair]
-            if not match or ckey != "stiffness":
-                raise ValueError(f"edit key {key!r}: allowed contact.<a>__<b>.stiffness with "
-                                 f"<a>__<b> one of {[c.key for c in scene.contacts]}")
-            put(match[0], "stiffness", value)
+            if not match or ckey not in ("stiffness", "kind"):
+                raise ValueError(f"edit key {key!r}: allowed contact.<a>__<b>.stiffness or "
+                                 f".kind with <a>__<b> one of "
+                                 f"{[c.key for c in scene.contacts]}")
+            put(match[0], ckey, value)
         else:
             raise ValueError(f"edit key {key!r} is unknown; allowed {_allowed_edit_keys()}")
     touched_t = any(k in changes for k in ("t_end", "run.t_end"))
@@ -555,13 +600,15 @@ def build_simulation(scene: Scene, law_resolver=None, backend="numba"):
             kind, params, info = resolve_law(b.rve, b.material_obj, law_resolver)
             kw.update(law=(kind, params), heating=b.heating,
                       solver=PorositySolver(b.porosity_solver,
-                                            n_table=b.n_table or N_TABLE_DEFAULT))
+                                            n_table=b.n_table or N_TABLE_DEFAULT,
+                                            low_pressure=b.low_pressure))
             laws[b.name] = info
         built.append(material_body(b.name, x, b.length, b.elements, b.material_obj, **kw))
         x += b.length
-    contacts = [Contact(c.between[0], c.between[1], c.stiffness) for c in scene.contacts]
+    contacts = [Contact(c.between[0], c.between[1], c.stiffness, kind=c.kind)
+                for c in scene.contacts]
     sim = Simulation(built, contacts, area=scene.run.area, dt_safety=scene.run.dt_safety,
-                     dt=scene.run.dt, backend=backend)
+                     dt=scene.run.dt, backend=backend, subcycle=scene.run.subcycle)
     return sim, laws
 
 

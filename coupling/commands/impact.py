@@ -27,7 +27,9 @@ def run(args) -> int:
     from coupling.progress import progress
     from macro.results import ResultsWriter, read_results
     from macro.scene import build_simulation, load_scene, packaged_scene
+    from macro.xdmf import write_xdmf
 
+    base = None  # the folder law paths in the scene are relative to
     if args.scene is None:
         scene = packaged_scene("paper")
     elif not Path(args.scene).exists() and "/" not in args.scene and \
@@ -35,13 +37,24 @@ def run(args) -> int:
         scene = packaged_scene(args.scene)
     else:
         scene = load_scene(args.scene)
+        base = Path(args.scene).parent
+    rve = args.rve
+    if rve is not None and Path(rve).is_file():
+        rve = str(Path(rve).resolve())  # typed on the command line: relative to the cwd
+    from macro.plane.scene import PlaneScene  # [2D hook] plane strain / axisymmetric scenes
+
+    if isinstance(scene, PlaneScene):
+        from coupling.impact_plane import run_plane_impact
+
+        return run_plane_impact(scene, args)
     changes = {k: v for k, v in (("velocity", args.velocity), ("beta_c", args.beta_c),
                                  ("elements", args.elements), ("sigma_0", args.sigma0),
-                                 ("rve", args.rve)) if v is not None}
+                                 ("rve", rve)) if v is not None}
     scene = scene.edit(changes)
-    from coupling.resolve import resolve_law
+    from coupling.resolve import resolve_law, scene_relative_resolver
 
-    sim, laws = build_simulation(scene, law_resolver=resolve_law)
+    resolver = resolve_law if base is None else scene_relative_resolver(base)
+    sim, laws = build_simulation(scene, law_resolver=resolver)
     t_end = scene.run.t_end
     wall = time.perf_counter()
     try:
@@ -55,10 +68,15 @@ def run(args) -> int:
     except FloatingPointError as exc:
         import sys
 
-        print(f"rve impact: run failed: {exc}; frames so far are in {args.out}",
+        xdmf = write_xdmf(args.out)
+        print(f"rve impact: run failed: {exc}; frames so far are in {args.out} ({xdmf})",
               file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        write_xdmf(args.out)  # the frames there are, for ParaView
+        raise
     wall = time.perf_counter() - wall
+    xdmf = write_xdmf(args.out)
     res = read_results(args.out)
     parts = [f"wall {wall:.2f} s", f"{sim.steps} steps"]
     names = [b.name for b in sim.bodies]
@@ -69,7 +87,7 @@ def run(args) -> int:
     for b in res.bodies.values():
         if "porosity" in b.fields:
             parts.append(f"mean porosity ({b.name}) {b.fields['porosity'][-1].mean():.4f}")
-    parts.append(f"-> {args.out}")
+    parts.append(f"-> {args.out}, {xdmf}")
     print("rve impact: " + ", ".join(parts))
     if args.plots:
         for path in write_single_run_plots(res, args.plots):

@@ -16,16 +16,24 @@ Stages (each prints one line; the impact runs show a progress bar on a terminal)
    (Figs. 37-41).
 4. Figures (``coupling.plots.fig_NN``, ``coupling.plots_compare`` for the law overlays)
    into ``DIR/figures``, their numbers into ``DIR/numbers.json``.
-5. ``DIR/report.md`` (``coupling.report``): each figure beside the paper's statement and
+5. The quasi-3D check (Section 4.2, Figs. 28-30; ``coupling.quasi3d.run_quasi3d``): the
+   2D plane-strain specimen driven by the 6th-degree fit of the 1D plunger displacement at
+   130 m/s (the CH run of stage 3) and, as a control, by the 1D plunger history itself;
+   the 1D and 2D profiles at 28, 52, 64 us, their differences and a verdict; into
+   ``DIR/quasi3d`` (reused when ``DIR/quasi3d/summary.json`` names the same 1D run and
+   2D configuration).
+6. ``DIR/report.md`` (``coupling.report``): each figure beside the paper's statement and
    our number; the timings of every stage.
 
 ``--quick``: coarse meshes (projectile/plunger/specimen 32/8/16 elements), 100 us, two
 velocities (52, 130 m/s; a figure of another velocity uses the nearest), fewer
-sigma_0/beta_c variants, one process; for tests and a first look.
+sigma_0/beta_c variants, one process, a 2 x 16 quasi-3D mesh to 100 us (full: 40 x 80 to
+150 us); for tests and a first look.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import time
@@ -39,13 +47,14 @@ from coupling.executors import run_scenes
 from coupling.laws import CarrollHolt
 from coupling.outcomes import jsonable, run_outcomes
 from coupling.paper_figures import figures
-from coupling.paper_plan import FULL, QUICK, SIGMA0_PAPER, run_plan
+from coupling.paper_plan import FULL, QUICK, SIGMA0_PAPER, RunKey, run_plan
 from coupling.progress import progress
 from coupling.report import write_report
 from coupling.resolve import BCC_RECIPE, derive_cached, make_resolver, normalise_recipe
 from coupling.runs import cached_path, is_complete
 from macro.material.crush.carroll_holt import carroll_holt_p_crit
 from macro.material.library import get_material
+from macro.material.porosity.params import LOW_PRESSURE
 from macro.results import read_results
 from micro.closed_form import lattice_pressure_closed_form
 from micro.compress import CompressionCurve
@@ -60,6 +69,11 @@ def add_arguments(parser):
                         help="impact runs in parallel worker processes [2; --quick: 1]")
     parser.add_argument("--no-lammps", action="store_true",
                         help="skip the LAMMPS cross-check of the BCC law")
+    parser.add_argument("--low-pressure", choices=LOW_PRESSURE, default="paper",
+                        dest="low_pressure",
+                        help="the specimen's kinematics below p* (Eq. 30): 'paper' (alpha "
+                             "= alpha(p), the solid takes the strain) or 'pores' (the "
+                             "matrix on Eq. 12, the pores take it) [paper]")
 
 
 def _say(msg):
@@ -153,6 +167,8 @@ def hugoniot_stage(cfg, out: Path) -> dict:
             "us_first_nofix_m_s": float(nofix["U_s"][1]),
             "us_min_fix_m_s": float(np.min(fix["U_s"])),
             "us_first_fix_m_s": float(fix["U_s"][1]),
+            "alpha0": res["alpha0"], "alpha_p": {"p_Pa": res["alpha_p"]["p"],
+                                                 "alpha": res["alpha_p"]["ch_simple"]},
             "wall_s": time.perf_counter() - t0}
 
 
@@ -168,8 +184,37 @@ def outcome_rows(paths: dict) -> list:
     return rows
 
 
+def quasi3d_stage(cfg, one_d_result, out: Path, resolver=None) -> dict:
+    """Figs. 28-30: the quasi-3D check (``coupling.quasi3d.run_quasi3d``) on the 1D result
+    ``one_d_result`` (the CH run at 130 m/s) into ``DIR/quasi3d``; reused from
+    ``DIR/quasi3d/summary.json`` when that names the same 1D result and 2D configuration
+    and its figures exist. Returns the summary (JSON-ready) with "cached" and "wall_s"."""
+    from coupling.quasi3d import run_quasi3d
+
+    t0 = time.perf_counter()
+    folder = out / "quasi3d"
+    t_end = cfg.t_end if cfg.t_end is not None else 150e-6
+    key = {"one_d_result": str(Path(one_d_result).resolve()), "t_end": t_end,
+           "elements": list(cfg.quasi3d_elements)}
+    cache = folder / "summary.json"
+    if cache.is_file():
+        s = json.loads(cache.read_text())
+        if s.get("key") == key and all((folder / f).is_file() for f in s.get("figure_files", [])):
+            s.update(cached=True, wall_s=time.perf_counter() - t0)
+            return s
+    s = jsonable(run_quasi3d(folder, one_d_result=one_d_result, t_end=t_end,
+                             elements=cfg.quasi3d_elements, law_resolver=resolver))
+    s["figure_files"] = [Path(p).name for p in s.pop("figures")]
+    s["key"] = key
+    cache.write_text(json.dumps(s, indent=1, allow_nan=False) + "\n")
+    s.update(cached=False, wall_s=time.perf_counter() - t0)
+    return s
+
+
 def run(args) -> int:
     cfg = QUICK if args.quick else FULL
+    if getattr(args, "low_pressure", "paper") != "paper":
+        cfg = dataclasses.replace(cfg, low_pressure=args.low_pressure)
     if args.workers is None:
         args.workers = 1 if args.quick else 2
     if args.workers < 1:
@@ -182,12 +227,12 @@ def run(args) -> int:
 
     hug = hugoniot_stage(cfg, out)
     timings["hugoniot"] = hug["wall_s"]
-    _say(f"[1/5] EOS and crush curve (Figs. 5-6, 17): p_crit = {hug['p_crit_MPa']:.1f} MPa "
+    _say(f"[1/6] EOS and crush curve (Figs. 5-6, 17): p_crit = {hug['p_crit_MPa']:.1f} MPa "
          f"({hug['wall_s']:.1f} s)")
 
     law = bcc_law_stage(cfg, out, use_lammps=cfg.lammps_check and not args.no_lammps)
     timings["bcc_law"] = law["wall_s"]
-    _say(f"[2/5] BCC law: {law['kind']}, p(alpha = 1) = {law['p_full_compaction_MPa']:.0f} MPa"
+    _say(f"[2/6] BCC law: {law['kind']}, p(alpha = 1) = {law['p_full_compaction_MPa']:.0f} MPa"
          f", DEM vs closed form {law['dem_vs_closed_form_max_rel']:.1e}"
          f"{' (cached)' if law['cached'] else ''} ({law['wall_s']:.1f} s)")
 
@@ -199,20 +244,26 @@ def run(args) -> int:
     resolver = make_resolver(out / "laws")
     n_cached = sum(is_complete(cached_path(s, out / "runs", resolver)) for s in plan.values())
     t0 = time.perf_counter()
-    _say(f"[3/5] impact runs: {len(plan)} ({n_cached} cached) ...")
+    _say(f"[3/6] impact runs: {len(plan)} ({n_cached} cached) ...")
     with progress(total=len(plan), desc="impact runs", unit="run") as bar:
         # all cached: no worker pool to spawn (each worker would load numba caches)
         workers = 1 if n_cached == len(plan) else min(args.workers, len(plan) - n_cached)
         paths = run_scenes(list(plan.values()), out / "runs", workers=workers,
                            cache_dir=out / "laws", progress=bar)
     timings["impact_runs"] = time.perf_counter() - t0
-    _say(f"[3/5] impact runs done ({timings['impact_runs']:.1f} s)")
+    _say(f"[3/6] impact runs done ({timings['impact_runs']:.1f} s)")
     by_key = dict(zip(plan, paths, strict=True))
     runs = {k: read_results(p) for k, p in by_key.items()}
 
     figs = figures(cfg, runs, out)
     timings["figures"] = figs.pop("wall_s")
-    _say(f"[4/5] figures into {out / 'figures'}/ ({timings['figures']:.1f} s)")
+    _say(f"[4/6] figures into {out / 'figures'}/ ({timings['figures']:.1f} s)")
+
+    q3 = quasi3d_stage(cfg, by_key[RunKey("ch", 0.0, cfg.nearest(130.0), SIGMA0_PAPER)], out,
+                       resolver)
+    timings["quasi3d"] = q3["wall_s"]
+    _say(f"[5/6] quasi-3D check (Figs. 28-30): {q3['verdict'].split(' (')[0]}"
+         f"{' (cached)' if q3['cached'] else ''} ({q3['wall_s']:.1f} s)")
 
     rows = outcome_rows(by_key)
     table = ComparisonTable(rows=tuple(rows), laws={}, out_dir=str(out))
@@ -230,14 +281,15 @@ def run(args) -> int:
                                     "sigma0s_Pa": cfg.sigma0s,
                                     "sigma0_velocities": cfg.sigma0_velocities,
                                     "fig31_extra": cfg.fig31_extra, "betas": cfg.betas,
+                                    "low_pressure": cfg.low_pressure,
                                     "elements": cfg.elements or (320, 63, 200),
                                     "workers": args.workers, "runs": len(plan),
                                     "runs_cached_at_start": n_cached},
                          "hugoniot": hug, "bcc_law": law, "figures": figs,
-                         "runs": rows, "timings_s": timings})
+                         "runs": rows, "quasi3d": q3, "timings_s": timings})
     (out / "numbers.json").write_text(json.dumps(numbers, indent=1, allow_nan=False) + "\n")
     report = write_report(out, numbers, table)
     total = time.perf_counter() - wall0
-    _say(f"[5/5] report {report} (total {total:.1f} s)")
+    _say(f"[6/6] report {report} (total {total:.1f} s)")
     print(f"rve paper: total wall time {total:.1f} s", file=sys.stderr)
     return 0

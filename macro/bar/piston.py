@@ -1,19 +1,17 @@
 """A velocity boundary for the 1D solver, as a driver-level hook: one end node of a body
 moves at a prescribed constant velocity (a piston), without touching the kernels.
 
-The central-difference kernels update every node by ``a = f inv_mass`` and
-``v += dt (a_n + a_{n+1}) / 2``, ``x += dt v + dt^2 a / 2`` (``macro.bar.kernels``); a node
-whose inverse mass is 0 has a = 0 and keeps its velocity exactly, which is how a fixed end
-is held at rest. :func:`drive_end` sets that node's inverse mass to 0 and its velocity to
-the piston's, in the solver's own arrays (the kernel containers hold the same arrays), and
-re-evaluates the first step's strain-increment cap.
+The central-difference kernels accelerate every node by its force times its inverse mass
+(``macro.bar.kernels``); a node whose inverse mass is 0 keeps its velocity exactly, which
+is how a fixed end is held at rest. :func:`drive_end` sets that node's inverse mass to 0
+and its velocity to the piston's, in the solver's own arrays (the kernel containers hold
+the same arrays), and lets the solver re-evaluate its groups and next steps (the strain-
+increment cap sees the piston's velocity jump).
 """
 
 from __future__ import annotations
 
 import math
-
-from macro.bar import kernels
 
 
 def drive_end(sim, body: str, end: str, velocity: float) -> int:
@@ -32,8 +30,5 @@ def drive_end(sim, body: str, end: str, velocity: float) -> int:
     i = int(sim.node_offset[k] if end == "front" else sim.node_offset[k + 1] - 1)
     sim.inv_mass[i] = 0.0
     sim.v[i] = float(velocity)
-    sim.a[i] = 0.0
-    if sim.dt_user == 0.0:
-        cap = float(kernels.strain_increment_step(sim.v, sim.mesh))
-        sim.dt_next = min(sim.dt_next, cap)
+    sim._regroup()  # the next steps with the strain-increment cap of the new velocity
     return i

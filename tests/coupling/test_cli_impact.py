@@ -1,6 +1,7 @@
 """`rve impact` end to end on a small scene: result file, summary line, plots, errors."""
 
 import numpy as np
+import pytest
 
 from coupling.cli import main
 from macro.results import read_results
@@ -26,6 +27,16 @@ def test_impact_writes_complete_results_summary_and_plots(tmp_path, capsys):
     assert res.law["specimen"]["rve"] == "ch"
     assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == [
         "contact_displacements.png", "energy_momentum.png", "profiles_specimen.png"]
+    # the XDMF sidecar beside the result: a time series meshio reads, the fields per element
+    import meshio
+
+    assert "r.xdmf" in line
+    with meshio.xdmf.TimeSeriesReader(str(tmp_path / "r.xdmf")) as reader:
+        points, cells = reader.read_points_cells()
+        t, point_data, cell_data = reader.read_data(reader.num_steps - 1)
+    assert reader.num_steps == res.time.size and t == pytest.approx(3e-6)
+    assert points.shape[0] == sum(b.X.size for b in res.bodies.values())
+    assert "porosity" in cell_data and "velocity" in point_data
 
 
 def test_impact_bad_scene_exits_2_with_one_line(tmp_path, capsys):
@@ -73,3 +84,24 @@ def test_impact_failure_exits_1_and_keeps_the_frames(tmp_path, capsys):
     assert rc == 1 and "body 'plunger'" in err and err.count("\n") == 1
     res = read_results(out)
     assert res.status.startswith("failed: ") and res.time.size >= 1
+
+
+def test_law_path_in_a_scene_is_relative_to_the_scene_folder(tmp_path, capsys, monkeypatch):
+    from coupling.laws import CarrollHolt
+    from macro.material.library import get_material
+
+    m = get_material("nial_30_70")
+    (tmp_path / "laws").mkdir()
+    CarrollHolt(m.mu_s, m.Y, m.alpha0).save(tmp_path / "laws" / "ch.json")
+    (tmp_path / "scenes").mkdir()
+    scene = tmp_path / "scenes" / "s.toml"
+    scene.write_text(SCENE.replace('rve = "ch"', 'rve = "../laws/ch.json"'))
+    assert '"../laws/ch.json"' in scene.read_text()
+    elsewhere = tmp_path / "cwd"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # the path does not resolve from the working directory
+    rc = main(["impact", str(scene), "--out", str(tmp_path / "r.h5")])
+    assert rc == 0, capsys.readouterr().err
+    res = read_results(tmp_path / "r.h5")
+    assert res.law["specimen"]["source"] == "file"
+    assert res.law["specimen"]["file"].endswith("laws/ch.json")
