@@ -122,3 +122,24 @@ def test_travelling_wave_width_is_linear_in_the_matrix_viscosity():
         jump = compaction_jump(ep, law, 300.0)
         widths.append(wave_width(*travelling_wave(ep, law, jump, n=2000)[:2]))
     np.testing.assert_allclose(np.array(widths) / widths[1], [0.5, 1.0, 2.0], rtol=1e-3)
+
+
+@pytest.mark.parametrize("law", ["ch_dynamic", "epsilon_alpha"])
+def test_heating_of_the_porosity_models_stays_finite_and_non_negative(law):
+    """Main's volumetric dissipation (Algorithm 1's stored energy) applied to the model
+    kinds: a compaction wave heats, nothing cools below the start (not a derivation for
+    their unloading paths: docs/model/dynamic_pore_collapse.md)."""
+    from macro.material.crush.kinds import KIND_EPS_ALPHA
+    from macro.material.porosity.strain import eps_alpha_params
+
+    if law == "ch_dynamic":
+        point = porous_point(MAT, law=(KIND_CH_DYNAMIC, _law(3e-6, 10.0, "ch_full")),
+                             heating="all")
+    else:
+        ea = eps_alpha_params(MAT.alpha0, -0.01, -0.35, 0.98, 450.0, 5303.0)
+        point = porous_point(MAT, law=(KIND_EPS_ALPHA, ea), heating="all")
+    sim = Simulation([bar_body("s", 0.0, 3e-3, 60, point)])
+    drive_end(sim, "s", "front", 200.0)
+    sim.advance_to(0.6e-6)
+    dT = sim.field(0, "temperature_rise")
+    assert np.all(np.isfinite(dT)) and np.all(dT >= -1e-9) and dT.max() > 1.0
