@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from macro.jit import hot
+from macro.material.crush.kinds import KIND_MODEL_FIRST
 from macro.material.moduli import porous_shear_modulus
 from macro.material.porosity.algorithm1 import (
     BR_DENSE,
@@ -41,6 +42,7 @@ from macro.material.porosity.algorithm1 import (
     porosity_update,
 )
 from macro.material.porosity.energy import stored_volumetric_energy, volumetric_dissipation
+from macro.material.porosity.models import porosity_model_update
 from macro.material.strength import J2_DW_P, J2_STATE_SIZE, j2_update
 from macro.material.tensor2 import det_block
 
@@ -99,7 +101,10 @@ def porous_update(params, state, F11, F12, F21, F22, F33, dt):
         p_n = por[ST_P]
         if br_n != BR_DENSE:
             E_n = stored_volumetric_energy(ep, por)
-    p, K_t = porosity_update(ep, kind, law, J, por)
+    if kind >= KIND_MODEL_FIRST:  # epsilon-alpha, dynamic pore collapse: their own update
+        p, K_t = porosity_model_update(ep, kind, law, J, por, dt)
+    else:
+        p, K_t = porosity_update(ep, kind, law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return nan, nan, nan, nan, nan
     alpha = por[ST_ALPHA]
@@ -140,7 +145,12 @@ def porous_update_reference(params, state, F11, F12, F21, F22, F33, dt):
     por, j2s = state[:ns], state[ns:]
     flags = int(params[SP_FLAGS])
     before = por.copy()
-    p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
+    if int(params[SP_KIND]) >= KIND_MODEL_FIRST:
+        from macro.material.porosity.models_reference import porosity_model_update_reference
+
+        p, K_t = porosity_model_update_reference(ep, int(params[SP_KIND]), law, J, por, dt)
+    else:
+        p, K_t = porosity_update_reference(ep, int(params[SP_KIND]), law, J, por)
     if not (math.isfinite(p) and math.isfinite(K_t)):
         return (math.nan,) * 5
     alpha = float(por[ST_ALPHA])
