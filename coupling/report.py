@@ -314,8 +314,9 @@ def _quasi3d_entry(q: dict) -> dict:
         verdict=_yes(bool(q["passed"])) + ": " + q["verdict"] + ".")
 
 
-def report_text(numbers: dict, table=None, sensitivity=None) -> str:
-    """The Markdown text of the report (``sensitivity``: a Morris study dict or None)."""
+def report_text(numbers: dict, table=None, sensitivity=None, sleeve=None) -> str:
+    """The Markdown text of the report (``sensitivity``: a Morris study dict or None;
+    ``sleeve``: the table text of ``examples/sleeve_study.py`` or None)."""
     cfg = numbers["config"]
     t = numbers["timings_s"]
     law = numbers["bcc_law"]
@@ -362,6 +363,8 @@ def report_text(numbers: dict, table=None, sensitivity=None) -> str:
                   f"- **Reproduced:** {e['verdict']}", ""]
     if sensitivity is not None:
         lines += sensitivity_section(sensitivity)
+    if sleeve is not None:
+        lines += sleeve_section(sleeve)
     if table is not None:
         lines += ["## All runs", "", table.to_markdown()]
     return "\n".join(lines) + "\n"
@@ -379,14 +382,27 @@ def sensitivity_section(study: dict) -> list[str]:
             "factor's whole range (+- 95 %; sigma in brackets).", "", indices_table(study), ""]
 
 
+def sleeve_section(table_md: str) -> list[str]:
+    """Report lines of the sleeve study (``examples/sleeve_study.py``: its table and
+    figure in ``sleeve/`` beside the report)."""
+    return ["## Beyond the paper: the specimen in a steel sleeve (docs/model/plane.md)", "",
+            "Axisymmetric 2D runs of the whole gas gun with the specimen in a rigid bore or "
+            "a yielding 4340 steel sleeve, with and without friction at the wall; the "
+            "equivalent beta_c is the 1D model's that gives the same plunger displacement.",
+            "", "![sleeve study](sleeve/sleeve_study.png)", "", table_md.strip(), ""]
+
+
 def write_report(out_dir, numbers: dict, table=None) -> Path:
     """Write ``out_dir/report.md``; returns its path. A Morris study in
-    ``out_dir/sensitivity.json`` (``examples/paper/sensitivity.py --out out_dir``) is
-    included."""
+    ``out_dir/sensitivity.json`` (``examples/paper/sensitivity.py --out out_dir``) and the
+    sleeve study in ``out_dir/sleeve/`` (``examples/sleeve_study.py --out out_dir/sleeve``)
+    are included when present (each costs minutes of CPU: not part of the paper run)."""
     import json
 
     path = Path(out_dir) / "report.md"
     sens = Path(out_dir) / "sensitivity.json"
     study = json.loads(sens.read_text()) if sens.is_file() else None
-    path.write_text(report_text(numbers, table, sensitivity=study))
+    sl = Path(out_dir) / "sleeve" / "sleeve_study.md"
+    sleeve = sl.read_text() if sl.is_file() else None
+    path.write_text(report_text(numbers, table, sensitivity=study, sleeve=sleeve))
     return path
