@@ -21,8 +21,11 @@
 
 A law whose alpha0 differs from the specimen's (a BCC packing has alpha0 = 8/(pi sqrt 3)
 = 1.4702, the paper's specimen 1/0.70 = 1.4286) is mapped with
-``law.rescaled(material.alpha0)`` (the affine map of alpha - 1, docs/model/laws.md);
-``info["rescaled"]`` says so. How the law then enters Algorithm 1:
+the map named by the ``map`` key (:data:`coupling.law_map.MAPS`: "affine" = today's
+``law.rescaled(material.alpha0)``, the default; "offset"; "shift"), given in the rve table
+(``rve = {law = "bcc.json", map = "shift"}``, ``rve = {lattice = "bcc", map = "offset"}``)
+or as ``law_map=``; ``info["rescaled"]`` records it. The map is not part of a recipe
+(nor its hash): the derived law is the lattice's. How the law then enters Algorithm 1:
 docs/model/law_coupling.md.
 """
 
@@ -40,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from coupling.fit import fit_law
+from coupling.law_map import MAP_FORMULAS, check_map, map_law
 from coupling.laws import load_law
 from coupling.resolve_peer import PEER_NAMES, is_peer_value, peer_law
 from macro.material.build import resolve_law as macro_resolve
@@ -282,15 +286,43 @@ def load_any_law(value, cache_dir=None):
     return load_law(path), {"source": "file", "file": str(path)}
 
 
-def resolve_law(value, material, cache_dir=None):
+def split_map(value, law_map=None):
+    """(value, map) with the ``map`` key taken out of an rve table (or recipe text): the map
+    of the law onto the specimen's alpha0 (default "affine"). A table left with only
+    ``law`` (``{law = "bcc.json", map = "shift"}``) becomes that law value. ``law_map``
+    (the command-line form) and a ``map`` key together are a ValueError."""
+    if is_recipe_text(value):
+        value = _recipe_dict(value)
+    if isinstance(value, dict) and "map" in value:
+        value = dict(value)
+        how = check_map(value.pop("map"), "rve map")
+        if law_map is not None and law_map != how:
+            raise ValueError(f"rve map = {how!r} and law_map = {law_map!r} disagree; give one")
+        law_map = how
+        if set(value) == {"law"} and value["law"] not in PEER_NAMES:
+            value = value["law"]
+    return value, check_map("affine" if law_map is None else law_map, "law_map")
+
+
+def _recipe_dict(text):
+    try:
+        return tomllib.loads(f"recipe = {text.strip()}")["recipe"]
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"recipe {text.strip()!r} is not a TOML inline table: {exc}") from None
+
+
+def resolve_law(value, material, cache_dir=None, law_map=None):
     """(kind, params, info) of ``value`` for a porous body of ``material``
     (macro.material.library.PorousMaterial): the scene's ``law_resolver``. ``value``: a law
-    name, a law file, recipe text, or a recipe dict (a scene's rve table).
+    name, a law file, recipe text, or a recipe dict (a scene's rve table), optionally with
+    a ``map`` key (or ``law_map``; :func:`split_map`).
 
     "ch" / "ch_full" are resolved by macro (as Carroll-Holt with the material's
     mu_s, Y, alpha0) and are also accepted here. A law with another alpha0 than the
-    material's 1/tmd is mapped with ``law.rescaled(material.alpha0)``.
+    material's 1/tmd is mapped with ``map_law(law, material.alpha0, map)``
+    (coupling.law_map; "affine" = ``law.rescaled``).
     """
+    value, how = split_map(value, law_map)
     if value in ("ch", "ch_full", "dense"):
         return macro_resolve(value, material)
     if is_peer_value(value):  # herrmann, jutzi, epsilon_alpha, ch_dynamic (coupling.resolve_peer)
@@ -300,10 +332,10 @@ def resolve_law(value, material, cache_dir=None):
     a0_mat = float(material.alpha0)
     info = dict(info, law_class=type(law).__name__, law_alpha0=float(law.alpha0))
     if abs(law.alpha0 - a0_mat) > 1e-9 * a0_mat:
-        law = law.rescaled(a0_mat)
+        law = map_law(law, a0_mat, how)
+        # affine: the text before the map was a choice, so the run cache key stays
         info["rescaled"] = {"from_alpha0": info["law_alpha0"], "to_alpha0": a0_mat,
-                            "map": "alpha' = 1 + (alpha - 1)(alpha0' - 1)/(alpha0 - 1), "
-                                   "p'(alpha') = p(alpha)"}
+                            "map": MAP_FORMULAS[how]}
     kind = int(law.kind)
     params = np.ascontiguousarray(law.params, dtype=np.float64)
     info.update(kind=kind, params=params.tolist())
@@ -320,10 +352,11 @@ def scene_relative_resolver(folder):
     a relative ``rve`` path is looked up there, not in the working directory."""
     folder = Path(folder)
 
-    def resolver(value, material, cache_dir=None):
+    def resolver(value, material, cache_dir=None, law_map=None):
+        value, law_map = split_map(value, law_map)
         if (isinstance(value, str) and value not in ("ch", "ch_full", "dense", "bcc")
                 and not is_recipe_text(value) and not Path(value).is_absolute()):
             value = str(folder / value)
-        return resolve_law(value, material, cache_dir)
+        return resolve_law(value, material, cache_dir, law_map)
 
     return resolver
