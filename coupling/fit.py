@@ -29,8 +29,8 @@ from coupling.laws import (
     curve_sha256,
 )
 
-FIT_KINDS = ("table", "chebyshev", "polynomial")
-DEFAULT_ORDER = {"chebyshev": 12, "polynomial": 6}
+FIT_KINDS = ("table", "chebyshev", "polynomial", "asymptotic")
+DEFAULT_ORDER = {"chebyshev": 12, "polynomial": 6, "asymptotic": 4}
 P_FLOOR_FRACTION = 1e-3
 """Relative residuals use max(|p_i|, P_FLOOR_FRACTION * max p) as denominator."""
 ALPHA_ROUNDOFF_ULPS = 16
@@ -251,7 +251,11 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
 
     kind: "table" (monotone PCHIP of w through the data, or ``order`` nodes picked
     evenly from it), "chebyshev" (degree ``order`` series of w, default 12) or
-    "polynomial" (monomial Eq. 64 of p, degree ``order``, default 6; e = 1).
+    "polynomial" (monomial Eq. 64 of p, degree ``order``, default 6; e = 1) or
+    "asymptotic" (p = A (alpha0 - alpha)^e q(alpha)^e with e = 1 + 1/(2m) exactly and
+    q a Chebyshev series of degree ``order - 1``, default order 4, q(alpha0) = 1: the
+    similarity law's onset at first contact; a ChebyshevLaw of w = p**(1/e); needs m
+    or e; the provenance gives A [Pa] and e under ``fit.asymptote``).
     alpha0: first contact (default: the first zero-pressure point after the last
     positive one); m: similarity exponent giving e = 1 + 1/(2m); e: the exponent
     directly (default: from m, else estimated from the data near alpha0).
@@ -262,6 +266,10 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
         raise ValueError(f"order = {order!r} is out of range; allowed integer >= 1")
     if kind == "polynomial":
         e = 1.0
+    if kind == "asymptotic" and m is None and e is None:
+        raise ValueError("kind = 'asymptotic' needs the similarity exponent m "
+                         "(e = 1 + 1/(2m)) or e; an exponent estimated from the data is "
+                         "not an asymptote")
     sha = curve_sha256(np.asarray(alpha, dtype=np.float64).ravel(),
                        np.asarray(p, dtype=np.float64).ravel())
     alpha, p, alpha0, e = _prepare(alpha, p, alpha0, m, e)
@@ -293,10 +301,12 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
         y = np.maximum(p, 0.0) ** (1.0 / e)
         w_floor = (P_FLOOR_FRACTION * float(np.max(p))) ** (1.0 / e)
         weights = 1.0 / np.maximum(y, w_floor)
-        c, cond, constrained = _solve_series(kind, alpha, y, weights, lo, alpha0, K, monotone)
+        series = "chebyshev" if kind == "asymptotic" else kind
+        c, cond, constrained = _solve_series(series, alpha, y, weights, lo, alpha0, K,
+                                             monotone)
         cheb = np.concatenate([[-np.sum(c)], c])  # c_0 makes w(alpha0) = 0
         law_order = K
-        if kind == "chebyshev":
+        if kind in ("chebyshev", "asymptotic"):
             law = ChebyshevLaw(cheb, lo, alpha0, e=e)
         else:
             ser = np.polynomial.Chebyshev(cheb, domain=[lo, alpha0])
@@ -308,11 +318,26 @@ def fit_law(alpha, p, kind: str = "table", order: int | None = None,
                        e=e, alpha0=alpha0, p_floor_Pa=p_floor, constrained=constrained)
     prov = dict(provenance or {})
     prov["fit"] = report.to_dict()
+    if kind == "asymptotic":
+        prov["fit"]["asymptote"] = asymptote(law)
     prov.setdefault("curve", {})
     prov["curve"] = dict(prov["curve"], sha256=sha, sha256_of="alpha and p as given, "
                          "little-endian float64, concatenated", n_points=int(alpha.size))
     law = type(law).from_params(law.params, prov)
     return law, report
+
+
+def asymptote(law: ChebyshevLaw) -> dict:
+    """{"A_Pa", "e"} of p ~ A (alpha0 - alpha)^e at first contact of a series law in
+    w = p**(1/e): w = -w'(alpha0)(alpha0 - alpha) + O(..^2), so A = (-w'(alpha0))^e."""
+    lo, a0 = law.domain
+    e = float(law.params[3])
+    S = np.polynomial.Chebyshev(law.coefficients, domain=[lo, a0])
+    slope = float(S.deriv()(a0))
+    if not slope < 0.0:
+        raise ValueError(f"asymptotic fit: dw/dalpha(alpha0) = {slope:.6g} is not < 0; the "
+                         "law does not start as A (alpha0 - alpha)^e (raise the order)")
+    return {"A_Pa": (-slope) ** e, "e": e}
 
 
 def plot_fit(alpha, p, law: RVELaw, path, report: FitReport | None = None, title=None):

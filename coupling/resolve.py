@@ -64,7 +64,8 @@ RECIPE_DEFAULTS = {
     "alpha_min": 1.0,  # last distension of the compression
     "steps": 40,  # loading increments
     "backend": "numba",  # "numba" (micro.compress) or "lammps" (micro.lammps)
-    "fit": "polynomial",  # coupling.fit kind: "polynomial" (Eq. 64), "table", "chebyshev"
+    "fit": "polynomial",  # coupling.fit kind: "polynomial" (Eq. 64), "table", "chebyshev",
+    # "asymptotic" (p ~ A (alpha0 - alpha)^(1 + 1/(2m)) at first contact)
     "order": 6,  # fit order (polynomial degree 6 as the paper; None = fit default)
 }
 """Keys of a packing recipe and their defaults."""
@@ -75,7 +76,7 @@ BCC_RECIPE = dict(RECIPE_DEFAULTS)
 LATTICES = ("sc", "bcc", "fcc")
 CONTACTS = ("similarity",)
 BACKENDS = ("numba", "lammps")
-FITS = ("polynomial", "table", "chebyshev")
+FITS = ("polynomial", "table", "chebyshev", "asymptotic")
 
 
 def default_cache_dir() -> Path:

@@ -1,7 +1,7 @@
 """`rve fit`: a p(alpha) compression curve (CSV) -> an RVE law file (JSON).
 
-    rve fit curve.csv --kind table|chebyshev|polynomial [--order K] [--branch load]
-        [--alpha0 A] [--m M] [--rescale-to A_NEW] [--stress mean|axial] --out law.json
+    rve fit curve.csv --kind table|chebyshev|polynomial|asymptotic [--order K] [--branch load]
+        [--alpha0 A] [--m M] [--rescale-to A_NEW [--map affine|offset|shift]] [--stress mean|axial] --out law.json
         [--plot fit.png]
 
 A curve marked interrupted or partial in its provenance (``micro.compress`` marks a
@@ -30,7 +30,11 @@ BRANCHES = {"load": 0, "unload": 1}
 
 def add_arguments(parser) -> None:
     parser.add_argument("curve", help="compression curve CSV (micro.compress format)")
-    parser.add_argument("--kind", choices=("table", "chebyshev", "polynomial"), default="table")
+    parser.add_argument("--kind", choices=("table", "chebyshev", "polynomial", "asymptotic"),
+                        default="table", help="asymptotic: p ~ A (alpha0 - alpha)^(1 + 1/(2m)) "
+                        "times a Chebyshev correction (needs m, from --m or the curve)")
+    parser.add_argument("--map", choices=("affine", "offset", "shift"), default="affine",
+                        help="map of --rescale-to (docs/model/law_coupling.md) [affine]")
     parser.add_argument("--order", type=int, default=None,
                         help="series degree, or number of table nodes (default: all points)")
     parser.add_argument("--branch", choices=tuple(BRANCHES), default="load")
@@ -184,8 +188,11 @@ def run(args) -> int:
                           e=e, provenance=prov)
     fitted = law
     if args.rescale_to is not None:
-        law = law.rescaled(args.rescale_to)
-        print(f"law rescaled from alpha0 = {fitted.alpha0:.6g} to {law.alpha0:.6g}")
+        from coupling.law_map import map_law
+
+        law = map_law(law, args.rescale_to, args.map)
+        print(f"law rescaled ({args.map}) from alpha0 = {fitted.alpha0:.6g} to "
+              f"{law.alpha0:.6g}")
     out = law.save(args.out)
     print(f"max relative residual: {report.max_rel_residual:.6e}")
     print(f"RMS relative residual: {report.rms_rel_residual:.6e}")
