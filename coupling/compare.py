@@ -14,7 +14,7 @@ from pathlib import Path
 
 from coupling.executors import run_scenes
 from coupling.outcomes import OUTCOME_COLUMNS, csv_text, run_outcomes, write_table
-from coupling.resolve import BCC_RECIPE, derive_cached, is_recipe_text
+from coupling.resolve import BCC_RECIPE, derive_cached, is_recipe_text, split_map
 from coupling.resolve_peer import is_peer_value
 from macro.results import read_results
 from macro.scene import packaged_scene, parse_scene
@@ -80,7 +80,13 @@ class ComparisonTable:
 def law_scene_value(value, laws_dir, cache_dir=None) -> str:
     """The scene's ``rve`` string for a law value: "ch", "ch_full", "dense" as they are;
     a law file as its absolute path; "bcc" / a recipe derived once (cache_dir) and given
-    as its cached law file, so every scene (and worker) reads the same file."""
+    as its cached law file, so every scene (and worker) reads the same file. A ``map``
+    key other than "affine" (``{law = 'bcc', map = 'shift'}``) is kept as the TOML text
+    ``{law = '<file>', map = 'shift'}``."""
+    value, how = split_map(value)
+    if how != "affine" and value not in ("ch", "ch_full", "dense") and \
+            not is_peer_value(value):
+        return f"{{law = '{law_scene_value(value, laws_dir, cache_dir)}', map = '{how}'}}"
     if value in ("ch", "ch_full", "dense") or is_peer_value(value):
         return value  # resolved per scene (macro, coupling.resolve_peer)
     if isinstance(value, dict) or is_recipe_text(value) or value == "bcc":

@@ -104,3 +104,12 @@ def test_map_key_is_not_part_of_a_recipe():
     value, how = split_map({"lattice": "bcc", "cells": 1, "map": "offset"})
     assert value == {"lattice": "bcc", "cells": 1} and how == "offset"
     assert split_map({"law": "ch_dynamic", "map": "shift"}) == ({"law": "ch_dynamic"}, "shift")
+
+
+def test_compare_keeps_the_map_in_the_scene_value(tmp_path):
+    from coupling.compare import law_scene_value
+
+    f = poly_law().save(tmp_path / "bcc.json")
+    text = law_scene_value(f"{{law = '{f}', map = 'shift'}}", tmp_path / "laws")
+    assert split_map(text) == (str(f.resolve()), "shift")
+    assert law_scene_value({"law": str(f), "map": "affine"}, tmp_path) == str(f.resolve())
