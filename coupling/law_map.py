@@ -140,6 +140,12 @@ def _table(law, alpha0_new, how):
 _MAPPERS = {PolynomialLaw: _polynomial, ChebyshevLaw: _chebyshev, TabulatedLaw: _table}
 
 
+def is_learned(law) -> bool:
+    """True for a law the maps act on (table, Chebyshev, polynomial); False for a
+    parametric law, rebuilt at the new alpha0 whatever the map."""
+    return type(law) in _MAPPERS
+
+
 def map_law(law, alpha0_new: float, how: str = "affine"):
     """``law`` mapped onto a specimen of first-contact distension ``alpha0_new`` by the map
     ``how`` (:data:`MAPS`; module docstring). ``"affine"`` is ``law.rescaled``."""

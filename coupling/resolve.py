@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from coupling.fit import fit_law
-from coupling.law_map import MAP_FORMULAS, check_map, map_law
+from coupling.law_map import MAP_FORMULAS, check_map, is_learned, map_law
 from coupling.laws import load_law
 from coupling.resolve_peer import PEER_NAMES, is_peer_value, peer_law
 from macro.material.build import resolve_law as macro_resolve
@@ -333,10 +333,13 @@ def resolve_law(value, material, cache_dir=None, law_map=None):
     a0_mat = float(material.alpha0)
     info = dict(info, law_class=type(law).__name__, law_alpha0=float(law.alpha0))
     if abs(law.alpha0 - a0_mat) > 1e-9 * a0_mat:
+        learned = is_learned(law)
         law = map_law(law, a0_mat, how)
         # affine: the text before the map was a choice, so the run cache key stays
+        formula = MAP_FORMULAS[how] if learned or how == "affine" else \
+            f"{how} (not applied: a parametric law is rebuilt at alpha0')"
         info["rescaled"] = {"from_alpha0": info["law_alpha0"], "to_alpha0": a0_mat,
-                            "map": MAP_FORMULAS[how]}
+                            "map": formula}
     kind = int(law.kind)
     params = np.ascontiguousarray(law.params, dtype=np.float64)
     info.update(kind=kind, params=params.tolist())

@@ -19,6 +19,9 @@ def add_arguments(parser):
     parser.add_argument("--sigma0", type=float, help="macroscopic yield sigma_0 [Pa]")
     parser.add_argument("--rve", help="RVE law: ch, ch_full, dense, bcc, herrmann, jutzi, "
                         "epsilon_alpha, ch_dynamic, a law file (JSON) or a packing recipe")
+    parser.add_argument("--law-map", choices=("affine", "offset", "shift"), default=None,
+                        dest="law_map", help="map of a learned law onto the specimen's alpha0 "
+                        "(docs/model/law_coupling.md) [the scene's rve map key, else affine]")
     parser.add_argument("--out", default="run.h5", help="result file (HDF5) [run.h5]")
     parser.add_argument("--plots", default=None, help="folder for the single-run plots")
 
@@ -58,6 +61,10 @@ def run(args) -> int:
     from coupling.resolve import resolve_law, scene_relative_resolver
 
     resolver = resolve_law if base is None else scene_relative_resolver(base)
+    if args.law_map is not None:
+        from functools import partial
+
+        resolver = partial(resolver, law_map=args.law_map)
     sim, laws = build_simulation(scene, law_resolver=resolver)
     t_end = scene.run.t_end
     wall = time.perf_counter()

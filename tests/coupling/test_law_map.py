@@ -113,3 +113,17 @@ def test_compare_keeps_the_map_in_the_scene_value(tmp_path):
     text = law_scene_value(f"{{law = '{f}', map = 'shift'}}", tmp_path / "laws")
     assert split_map(text) == (str(f.resolve()), "shift")
     assert law_scene_value({"law": str(f), "map": "affine"}, tmp_path) == str(f.resolve())
+
+
+def test_law_map_argument_maps_a_law_file_and_a_parametric_law_ignores_it(tmp_path):
+    f = poly_law().save(tmp_path / "bcc.json")
+    _, params, info = resolve_law(str(f), MAT, law_map="offset")
+    np.testing.assert_array_equal(params, map_law(poly_law(), MAT.alpha0, "offset").params)
+    assert info["rescaled"]["map"].startswith("offset:")
+    from coupling.laws import CarrollHolt
+
+    ch = CarrollHolt(30e9, 200e6, A0).save(tmp_path / "ch.json")
+    _, p_sh, i_sh = resolve_law(str(ch), MAT, law_map="shift")
+    _, p_af, _ = resolve_law(str(ch), MAT)
+    np.testing.assert_array_equal(p_sh, p_af)
+    assert "not applied" in i_sh["rescaled"]["map"]
