@@ -21,7 +21,7 @@ def add_arguments(parser):
                         "epsilon_alpha, ch_dynamic, a law file (JSON) or a packing recipe")
     parser.add_argument("--law-map", choices=("affine", "offset", "shift"), default=None,
                         dest="law_map", help="map of a learned law onto the specimen's alpha0 "
-                        "(docs/model/law_coupling.md) [the scene's rve map key, else affine]")
+                        "(docs/model/law_coupling.md); must agree with a map key in the scene [affine]")
     parser.add_argument("--out", default="run.h5", help="result file (HDF5) [run.h5]")
     parser.add_argument("--plots", default=None, help="folder for the single-run plots")
 
