@@ -409,7 +409,8 @@ class Simulation:
             raise FloatingPointError(f"non-finite position/velocity in body "
                                      f"'{self.bodies[k].name}', node "
                                      f"{bad - self.node_offset[k]}, at t = {self.t:.6g} s")
-        self._regroup()
+        if self.subcycle:  # one group: the kernel's own next step stands, nothing to split
+            self._regroup()
         return int(steps)
 
     # observables ---------------------------------------------------------------
