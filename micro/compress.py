@@ -92,6 +92,10 @@ class CompressionProtocol:
     unload_refine : the unloading step is the loading step / unload_refine (integer
         >= 1; a plastic contact recovers over a small fraction of its overlap, so the
         start of the unloading and its zero-pressure point need finer steps)
+    solver : the relaxation of each point: "fire" (FIRE, micro/relax.py: the default,
+        every law) or "newton" (trust-region Newton on the contact Hessian with FIRE as
+        its fallback, micro/newton.py: laws without history, our backend only;
+        docs/model/newton.md)
     """
 
     alpha_min: float = 1.0
@@ -102,8 +106,14 @@ class CompressionProtocol:
     deformation: str = "hydrostatic"
     axis: int = 0
     unload_refine: int = 1
+    solver: str = "fire"
 
     def __post_init__(self) -> None:
+        from micro.relax import SOLVERS
+
+        if self.solver not in SOLVERS:
+            raise ValueError(f"solver = {self.solver!r} is out of range; allowed "
+                             f"{', '.join(SOLVERS)}")
         r = self.unload_refine
         if isinstance(r, bool) or int(r) != r or int(r) < 1:
             raise ValueError(f"unload_refine = {r!r} is out of range; allowed integer >= 1")
@@ -177,7 +187,7 @@ class CompressionProtocol:
         return {"alpha_min": self.alpha_min, "steps": self.steps, "unload": self.unload,
                 "force_tol_rel": self.force_tol_rel, "max_iter": self.max_iter,
                 "deformation": self.deformation, "axis": self.axis,
-                "unload_refine": self.unload_refine}
+                "unload_refine": self.unload_refine, "solver": self.solver}
 
 
 def _ro(a, dtype=np.float64, shape=None) -> np.ndarray:
@@ -463,6 +473,10 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
     alpha0 = packing.alpha
     targets = protocol.alphas(alpha0)
     check_initial_overlaps(packing, law)
+    if protocol.solver != "fire" and law.has_history:
+        raise ValueError(f"solver = {protocol.solver!r} is out of range for the contact law "
+                         f"{type(law).__name__} (it has history, not a potential); allowed "
+                         "'fire'")
     t0 = time.perf_counter()
     rows: list[tuple] = []
     not_conv: list[dict] = []
@@ -514,7 +528,7 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
         res = relax(pk, law, force_tol_rel=protocol.force_tol_rel,
                     max_iter=protocol.max_iter, raise_on_fail=False,
                     force_tol_abs=max(floor, protocol.force_tol_rel * 1e-3 * f_scale[0]),
-                    history=history[0])
+                    history=history[0], solver=protocol.solver)
         history[0] = res.history
         f_scale[0] = max(f_scale[0], res.mean_contact_force)
         current = res.packing
@@ -590,7 +604,7 @@ def _refine_zero(before, alpha_hi, protocol, law, relax, p_zero, force_tol_abs):
         mid = 0.5 * (lo + hi)
         res = relax(protocol.remap(state, mid), law, force_tol_rel=protocol.force_tol_rel,
                     max_iter=protocol.max_iter, raise_on_fail=False,
-                    force_tol_abs=force_tol_abs, history=hist)
+                    force_tol_abs=force_tol_abs, history=hist, solver=protocol.solver)
         if res.pressure > p_zero:
             lo, state, hist = mid, res.packing, res.history
         else:

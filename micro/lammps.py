@@ -473,6 +473,10 @@ def compress_lammps(packing, law, protocol, ranks: int = 1, pair: str = "lepton"
         raise ValueError(f"ranks = {ranks} is out of range; allowed integer >= 1")
     if pair not in PAIR_STYLES:
         raise ValueError(f"pair = {pair!r} is out of range; allowed {PAIR_STYLES}")
+    if protocol.solver != "fire":
+        raise ValueError(f"solver = {protocol.solver!r} is out of range for the LAMMPS "
+                         "backend; allowed 'fire' (LAMMPS relaxes with its own min_style: "
+                         "the option 'minimizer')")
     opts = lammps_options(options, **option_overrides)
     want_stats = bool(statistics) or frames is not None
     if want_stats and getattr(law, "has_history", False):

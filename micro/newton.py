@@ -485,7 +485,7 @@ def _fire(fire, packing, law, positions, tol_rel, tol_abs):
 
 def newton_relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 1000,
                  force_tol_abs: float = 0.0, options: NewtonOptions | None = None,
-                 fire=None):
+                 fire=None, trace=None):
     """Relax ``packing`` (fixed cell) under ``law`` by trust-region Newton; see the module.
 
     Returns ``(NewtonResult, NewtonReport)``; ``iterations`` counts outer Newton
@@ -493,7 +493,11 @@ def newton_relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 1000
     FIRE kernel for the fallback and the optional pre-relaxation (the signature of
     :func:`micro.relax.fire_relax`, passed in so that this module does not import
     micro.relax, whose ``relax(solver="newton")`` imports this one); without it Newton
-    returns ``converged = False`` where it would fall back.  ValueError on bad input.
+    returns ``converged = False`` where it would fall back.  ``trace``: called with a
+    dict after every outer iteration (iteration, max_force [N], tolerance [N], energy
+    [J], radius, rho, cg steps and status, step cut tau, accepted) and after every
+    eigenvalue check (event "eigenvalue"): a per-iteration log for diagnosis.
+    ValueError on bad input.
     """
     opts = options if options is not None else NewtonOptions()
     if not (0.0 < force_tol_rel < 1.0):
@@ -543,6 +547,10 @@ def newton_relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 1000
             report.lambda_min, report.lambda_scale = lam, k_mean
             report.lambda_residual, report.lambda_iterations = lam_res, lam_it
             report.rattlers = int(np.sum(ratt))
+            if trace is not None:
+                trace({"event": "eigenvalue", "iteration": report.iterations,
+                       "lambda_min": lam, "lambda_scale": k_mean, "residual": lam_res,
+                       "lanczos": lam_it, "energy": state.energy})
             if lam >= -opts.eig_tol_rel * k_mean:
                 converged = True
                 report.minimum_proven = bool(lam > 0.0 and lam_res < 0.5 * lam)
@@ -602,7 +610,12 @@ def newton_relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 1000
             radius = 0.25 * tau * s_m
         elif rho > 0.75 and on_boundary:
             radius *= 2.0
-        if rho > RHO_ACCEPT and dE < 0.0:
+        accepted = rho > RHO_ACCEPT and dE < 0.0
+        if trace is not None:
+            trace({"event": "iteration", "iteration": report.iterations, "max_force": fmax,
+                   "tolerance": ftol, "energy": state.energy, "radius": radius, "rho": rho,
+                   "cg": k, "status": status, "tau": tau, "accepted": accepted})
+        if accepted:
             t0 = time.process_time()
             state.move(tau * s)
             report.add_time("forces", t0)

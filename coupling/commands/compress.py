@@ -6,6 +6,8 @@
         [--protocol hydrostatic|uniaxial [--axis x|y|z]] --out curve.csv
     rve compress FILE.extxyz|FILE.data ...   (a packing from a file)
     rve compress random --n 200 --fraction 0.6 [--polydispersity 0.2] ...
+    rve compress binary --n 2000 --fraction 0.70 [--size-ratio 4] [--solver newton] ...
+    rve compress polydisperse --n 2000 --fraction 0.70 [--polydispersity 0.5] ...
 
 The default is the paper's BCC packing (Section 2.3.2, Fig. 7) with the similarity law
 kappa = 530 MPa, m = 3 (Section 5.1).  All lengths in metres (``--jitter`` too).
@@ -20,20 +22,29 @@ import time
 from pathlib import Path
 
 LATTICES = ("bcc", "fcc", "sc")
+DENSE = ("binary", "polydisperse")
 CONTACT_LAWS = ("similarity", "similarity-plastic", "hertz", "linear")
 
 
 def add_arguments(parser) -> None:
     parser.add_argument("packing", nargs="?", default="bcc",
-                        help="bcc | fcc | sc | random | a packing file (.extxyz, LAMMPS .data)")
+                        help="bcc | fcc | sc | random | binary | polydisperse | a packing "
+                             "file (.extxyz, LAMMPS .data); binary and polydisperse are "
+                             "dense disordered packings quenched overlap-free at --fraction "
+                             "(micro/growth.py)")
     g = parser.add_argument_group("packing")
     g.add_argument("--cells", type=int, default=4, help="lattice cells per side (default 4)")
     g.add_argument("--diameter", type=float, default=50e-6, help="particle diameter [m]")
     g.add_argument("--n", type=int, default=128, help="particles of a random packing")
+    g.add_argument("--size-ratio", type=float, default=4.0, dest="size_ratio",
+                   help="binary: large / small median diameter (default 4; --diameter is "
+                        "the large one; Ni/Al 30/70 by mass, Ni small)")
     g.add_argument("--fraction", type=float, default=0.6,
-                   help="solid fraction of a random packing (default 0.6)")
+                   help="solid fraction of a random, binary or polydisperse packing "
+                        "(default 0.6)")
     g.add_argument("--polydispersity", type=float, default=None,
-                   help="lognormal sigma of the diameters of a random packing")
+                   help="lognormal sigma of the diameters of a random packing (none) or a "
+                        "polydisperse one (0.5)")
     g.add_argument("--jitter", type=float, default=0.0,
                    help="random displacement amplitude of every centre [m]")
     g.add_argument("--seed", type=int, default=0, help="random seed (jitter, random packing)")
@@ -69,6 +80,10 @@ def add_arguments(parser) -> None:
                    help="relaxation tolerance relative to the mean contact force")
     p.add_argument("--max-iter", type=int, default=100_000, dest="max_iter",
                    help="relaxation iterations per step")
+    p.add_argument("--solver", choices=("fire", "newton"), default="fire",
+                   help="relaxation of each point (numba backend): fire (default, every "
+                        "law) or newton (trust-region Newton on the contact Hessian, FIRE "
+                        "as its fallback; laws without history; docs/model/newton.md)")
     b = parser.add_argument_group("backend")
     b.add_argument("--backend", choices=("numba", "lammps"), default="numba",
                    help="numba (our DEM, default) or lammps (the LAMMPS Python module)")
@@ -106,6 +121,16 @@ def build_packing(args):
     elif name == "random":
         packing = pk.random_packing(args.n, args.fraction, args.diameter, args.seed,
                                     polydispersity=args.polydispersity)
+    elif name in DENSE:
+        from micro.growth import binary_mixture, dense_polydisperse
+
+        if name == "binary":
+            packing, _ = binary_mixture(args.n, args.fraction, size_ratio=args.size_ratio,
+                                        diameter_large=args.diameter, seed=args.seed)
+        else:
+            sigma = 0.5 if args.polydispersity is None else args.polydispersity
+            packing, _ = dense_polydisperse(args.n, args.fraction, sigma=sigma,
+                                            diameter=args.diameter, seed=args.seed)
     else:
         path = Path(name)
         if not path.exists():
@@ -120,10 +145,16 @@ def build_packing(args):
     return packing
 
 
-def build_law(args):
+def build_law(args, n_materials: int = 1):
+    """The contact law of the arguments, its parameters repeated for ``n_materials``
+    materials (a binary packing: both materials get the same values)."""
     from micro.contact import law_from_name
 
-    return law_from_name(args.law, kappa=args.kappa, m=args.m, E=args.E, nu=args.nu, k=args.k)
+    def each(v):
+        return v if n_materials == 1 else (v,) * n_materials
+
+    return law_from_name(args.law, kappa=each(args.kappa), m=args.m, E=each(args.E),
+                         nu=each(args.nu), k=each(args.k))
 
 
 def _write(curve, out: Path) -> None:
@@ -177,14 +208,16 @@ def run(args) -> int:
 
         table_points = check_table_points(TABLE_POINTS_DEFAULT if table_points is None
                                           else table_points)
-    law = build_law(args)
+    build_law(args)  # the law's parameters are checked before any packing is made
     protocol = CompressionProtocol(alpha_min=args.alpha_min, steps=args.steps,
                                    unload=args.unload, force_tol_rel=args.force_tol,
                                    max_iter=args.max_iter,
                                    deformation=getattr(args, "protocol", "hydrostatic"),
                                    axis="xyz".index(getattr(args, "axis", "x")),
-                                   unload_refine=getattr(args, "unload_refine", 1))
+                                   unload_refine=getattr(args, "unload_refine", 1),
+                                   solver=getattr(args, "solver", "fire"))
     packing = build_packing(args)
+    law = build_law(args, len(packing.material_names))
     protocol.alphas(packing.alpha)  # validates alpha_min against alpha0 before any work
     t0 = time.perf_counter()
     planned = args.steps + 1 + (args.steps * protocol.unload_refine if args.unload else 0)

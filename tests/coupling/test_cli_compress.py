@@ -198,3 +198,46 @@ def test_huge_recipe_is_refused_before_allocating(tmp_path, capsys, monkeypatch)
     monkeypatch.setenv(MEMORY_LIMIT_ENV, "lots")
     assert main(["compress", "bcc", "--cells", "2", "--out", str(tmp_path / "x.csv")]) == 2
     assert "allowed a positive number" in capsys.readouterr().err
+
+
+def test_solver_newton_gives_the_fire_curve_on_a_packing_with_one_basin(tmp_path):
+    """A jittered FCC (stable under pressure: one basin per point) compressed by both
+    solvers: the same p(alpha) to 1e-6, and the curve records the solver."""
+    curves = {}
+    for solver in ("fire", "newton"):
+        out = tmp_path / f"{solver}.csv"
+        assert main(["compress", "fcc", "--cells", "2", "--jitter", "2e-7", "--seed", "4",
+                     "--diameter", "2e-5", "--alpha-min", "1.2", "--steps", "3",
+                     "--force-tol", "1e-9", "--solver", solver, "--out", str(out)]) == 0
+        curves[solver] = CompressionCurve.read_csv(out)
+        assert curves[solver].provenance["protocol"]["solver"] == solver
+    fire, newton = curves["fire"], curves["newton"]
+    # the first point is the touching lattice, its few jittered contacts at the force floor
+    assert np.all(fire.pressure[1:] > 1e7)
+    np.testing.assert_allclose(newton.pressure[1:], fire.pressure[1:], rtol=1e-6, atol=0)
+    assert abs(newton.pressure[0] - fire.pressure[0]) < 1e-6 * fire.pressure[-1]
+
+
+def test_binary_packing_from_the_command_line_starts_unstressed(tmp_path):
+    """`rve compress binary`: the Ni/Al mixture quenched overlap-free at 0.70 (p = 0 at
+    alpha0 = 1/0.70), one kappa for both materials, compressed by Newton."""
+    out = tmp_path / "b.csv"
+    assert main(["compress", "binary", "--n", "200", "--fraction", "0.70",
+                 "--alpha-min", "1.3", "--steps", "2", "--force-tol", "1e-4",
+                 "--solver", "newton", "--out", str(out)]) == 0
+    c = CompressionCurve.read_csv(out)
+    assert c.provenance["packing"]["material_names"] == ["Ni", "Al"]
+    assert c.provenance["contact"]["kappa"] == [530e6, 530e6]
+    assert c.alpha[0] == pytest.approx(1.0 / 0.70, rel=1e-3)
+    assert c.pressure[0] == 0.0 and c.pressure[-1] > 0.0
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--solver", "newton", "--contact", "similarity-plastic"], "solver = 'newton'"),
+    (["--solver", "newton", "--backend", "lammps"], "solver = 'newton'"),
+])
+def test_newton_solver_refusals_are_one_line_and_exit_2(tmp_path, capsys, argv, message):
+    rc = main(["compress", "bcc", "--cells", "1", "--alpha-min", "1.3", "--steps", "1",
+               *argv, "--out", str(tmp_path / "x.csv")])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and message in err and len(err.splitlines()) == 1, err

@@ -79,6 +79,8 @@ def test_protocol_validation():
             CompressionProtocol(**bad)
     with pytest.raises(ValueError, match="alpha_min"):
         compress(bcc(1, D), LAW, CompressionProtocol(alpha_min=1.6))
+    with pytest.raises(ValueError, match="solver = 'lbfgs' is out of range; allowed fire, newton"):
+        CompressionProtocol(solver="lbfgs")
 
 
 def test_interrupted_run_keeps_its_points(tmp_path):

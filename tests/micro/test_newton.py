@@ -237,3 +237,18 @@ def test_a_packing_without_contacts_is_converged_at_once():
     assert res.converged and res.n_contacts == 0 and rep.iterations == 0
     assert math.isnan(rep.lambda_min)
     assert force_floor(LAW, p.radii, 1e-6) > 0.0
+
+
+def test_trace_logs_every_outer_iteration_and_the_eigenvalue_check():
+    p = _polydisperse_bcc()
+    log = []
+    res, rep = newton_relax(p, LAW, force_tol_rel=1e-8, fire=fire_relax, trace=log.append)
+    steps = [d for d in log if d["event"] == "iteration"]
+    assert res.converged and len(steps) == rep.iterations > 0
+    assert [d["iteration"] for d in steps] == list(range(1, rep.iterations + 1))
+    # the energy before an accepted step is above the energy before the next one
+    for a, b in zip(steps, steps[1:]):
+        assert b["energy"] < a["energy"] if a["accepted"] else b["energy"] == a["energy"]
+    assert all(d["max_force"] > d["tolerance"] for d in steps)
+    checks = [d for d in log if d["event"] == "eigenvalue"]
+    assert len(checks) == 1 + rep.escapes and checks[-1]["lambda_min"] == rep.lambda_min
