@@ -63,6 +63,10 @@ MIN_CONTACTS_STABLE = 4
 DENSE_EIGEN_DOF = 1500
 #: acceptance threshold of the trust-region ratio rho
 RHO_ACCEPT = 1e-4
+#: the trust radius shrinks (to a quarter of the step) below RHO_SHRINK and doubles above
+#: RHO_GROW when the step ended on the boundary (Nocedal & Wright, Alg. 4.1)
+RHO_SHRINK = 0.25
+RHO_GROW = 0.75
 
 
 @dataclass(frozen=True)
@@ -606,9 +610,9 @@ def newton_relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 1000
         report.add_time("energy", t0)
         rho = -dE / pred if pred > 0.0 else -math.inf
         on_boundary = status in ("boundary", "negative curvature") and tau == 1.0
-        if rho < 0.25:
+        if rho < RHO_SHRINK:
             radius = 0.25 * tau * s_m
-        elif rho > 0.75 and on_boundary:
+        elif rho > RHO_GROW and on_boundary:
             radius *= 2.0
         accepted = rho > RHO_ACCEPT and dE < 0.0
         if trace is not None:
