@@ -92,6 +92,12 @@ class CompressionProtocol:
     unload_refine : the unloading step is the loading step / unload_refine (integer
         >= 1; a plastic contact recovers over a small fraction of its overlap, so the
         start of the unloading and its zero-pressure point need finer steps)
+    alpha_start : None (default: ``steps`` equal steps from alpha0) or a distension
+        below alpha0: the curve is alpha0 (the packing as given), then alpha_start,
+        ..., alpha_min in ``steps`` equal steps (skips the floppy range of a packing
+        made overlap-free at alpha0, micro/growth.py, whose relaxation is slow and whose
+        pressure is ~0 until it jams; unloading steps are then (alpha_start -
+        alpha_min) / steps)
     solver : the relaxation of each point: "fire" (FIRE, micro/relax.py: the default,
         every law) or "newton" (trust-region Newton on the contact Hessian with FIRE as
         its fallback, micro/newton.py: laws without history, our backend only;
@@ -107,6 +113,7 @@ class CompressionProtocol:
     axis: int = 0
     unload_refine: int = 1
     solver: str = "fire"
+    alpha_start: float | None = None
 
     def __post_init__(self) -> None:
         from micro.relax import SOLVERS
@@ -140,23 +147,38 @@ class CompressionProtocol:
         object.__setattr__(self, "unload", bool(self.unload))
         object.__setattr__(self, "force_tol_rel", t)
         object.__setattr__(self, "max_iter", int(self.max_iter))
+        if self.alpha_start is not None:
+            b = self.alpha_start
+            if isinstance(b, bool) or not isinstance(b, int | float) or not (
+                    math.isfinite(b) and b > a):
+                raise ValueError(f"alpha_start = {b!r} is out of range; allowed above "
+                                 f"alpha_min = {a} (and below the packing's alpha0)")
+            object.__setattr__(self, "alpha_start", float(b))
 
     def alphas(self, alpha0: float) -> np.ndarray:
-        """Loading targets alpha0 (included), ..., alpha_min: steps + 1 values."""
+        """Loading targets alpha0 (included), ..., alpha_min: steps + 1 values (steps + 2
+        with alpha_start: alpha0, then alpha_start ... alpha_min)."""
         if not (self.alpha_min < alpha0):
             why = (" (alpha0 = cell volume / sphere volume <= 1: the spheres hold more "
                    "volume than the cell; check the packing's radii and cell)"
                    if alpha0 <= 1.0 else "")
             raise ValueError(f"alpha_min = {self.alpha_min} is out of range; allowed below "
                              f"the packing's alpha0 = {alpha0:.6g}{why}")
-        return np.linspace(alpha0, self.alpha_min, self.steps + 1)
+        if self.alpha_start is None:
+            return np.linspace(alpha0, self.alpha_min, self.steps + 1)
+        if not (self.alpha_start < alpha0):
+            raise ValueError(f"alpha_start = {self.alpha_start} is out of range; allowed "
+                             f"below the packing's alpha0 = {alpha0:.6g}")
+        return np.concatenate([[alpha0], np.linspace(self.alpha_start, self.alpha_min,
+                                                     self.steps + 1)])
 
     def unload_alphas(self, alpha0: float) -> np.ndarray:
         """Unloading targets beyond alpha_min: steps of (alpha0 - alpha_min) / (steps x
         unload_refine), at most 10 x steps x unload_refine of them (the drivers stop at
         the first p <= 0)."""
         n = 10 * self.steps * self.unload_refine
-        d = (alpha0 - self.alpha_min) / (self.steps * self.unload_refine)
+        top = alpha0 if self.alpha_start is None else self.alpha_start
+        d = (top - self.alpha_min) / (self.steps * self.unload_refine)
         return self.alpha_min + d * np.arange(1, n + 1)
 
     def stretch(self, alpha0: float, alpha) -> np.ndarray:
@@ -187,7 +209,8 @@ class CompressionProtocol:
         return {"alpha_min": self.alpha_min, "steps": self.steps, "unload": self.unload,
                 "force_tol_rel": self.force_tol_rel, "max_iter": self.max_iter,
                 "deformation": self.deformation, "axis": self.axis,
-                "unload_refine": self.unload_refine, "solver": self.solver}
+                "unload_refine": self.unload_refine, "solver": self.solver,
+                "alpha_start": self.alpha_start}
 
 
 def _ro(a, dtype=np.float64, shape=None) -> np.ndarray:

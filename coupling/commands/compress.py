@@ -67,6 +67,10 @@ def add_arguments(parser) -> None:
     p.add_argument("--alpha-min", type=float, default=1.0, dest="alpha_min",
                    help="final distension (default 1.0; may be < 1)")
     p.add_argument("--steps", type=int, default=40, help="loading steps (default 40)")
+    p.add_argument("--alpha-start", type=float, default=None, dest="alpha_start",
+                   help="first relaxed alpha below the packing's alpha0: the curve is "
+                        "alpha0, then --steps steps from here to --alpha-min (skips the "
+                        "floppy range of a binary or polydisperse packing, ~1.35 at 0.70)")
     p.add_argument("--unload", action="store_true", help="unload until p = 0 afterwards")
     p.add_argument("--unload-refine", type=int, default=1, dest="unload_refine",
                    help="unloading step = loading step / N (default 1; plastic contacts "
@@ -215,12 +219,14 @@ def run(args) -> int:
                                    deformation=getattr(args, "protocol", "hydrostatic"),
                                    axis="xyz".index(getattr(args, "axis", "x")),
                                    unload_refine=getattr(args, "unload_refine", 1),
-                                   solver=getattr(args, "solver", "fire"))
+                                   solver=getattr(args, "solver", "fire"),
+                                   alpha_start=getattr(args, "alpha_start", None))
     packing = build_packing(args)
     law = build_law(args, len(packing.material_names))
     protocol.alphas(packing.alpha)  # validates alpha_min against alpha0 before any work
     t0 = time.perf_counter()
-    planned = args.steps + 1 + (args.steps * protocol.unload_refine if args.unload else 0)
+    planned = (len(protocol.alphas(packing.alpha))
+               + (args.steps * protocol.unload_refine if args.unload else 0))
     if args.backend == "lammps":
         from micro.lammps import compress_lammps
 

@@ -223,13 +223,16 @@ def test_binary_packing_from_the_command_line_starts_unstressed(tmp_path):
     alpha0 = 1/0.70), one kappa for both materials, compressed by Newton."""
     out = tmp_path / "b.csv"
     assert main(["compress", "binary", "--n", "200", "--fraction", "0.70",
-                 "--alpha-min", "1.3", "--steps", "2", "--force-tol", "1e-4",
-                 "--solver", "newton", "--out", str(out)]) == 0
+                 "--alpha-start", "1.35", "--alpha-min", "1.3", "--steps", "2",
+                 "--force-tol", "1e-4", "--solver", "newton", "--out", str(out)]) == 0
     c = CompressionCurve.read_csv(out)
     assert c.provenance["packing"]["material_names"] == ["Ni", "Al"]
     assert c.provenance["contact"]["kappa"] == [530e6, 530e6]
+    assert c.provenance["protocol"]["alpha_start"] == 1.35
+    assert c.provenance["not_converged"] == []
+    np.testing.assert_allclose(c.alpha[1:], [1.35, 1.325, 1.3], rtol=1e-12)
     assert c.alpha[0] == pytest.approx(1.0 / 0.70, rel=1e-3)
-    assert c.pressure[0] == 0.0 and c.pressure[-1] > 0.0
+    assert c.pressure[0] == 0.0 and 0.0 < c.pressure[1] < c.pressure[2] < c.pressure[3]
 
 
 @pytest.mark.parametrize("argv, message", [

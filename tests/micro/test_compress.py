@@ -81,6 +81,13 @@ def test_protocol_validation():
         compress(bcc(1, D), LAW, CompressionProtocol(alpha_min=1.6))
     with pytest.raises(ValueError, match="solver = 'lbfgs' is out of range; allowed fire, newton"):
         CompressionProtocol(solver="lbfgs")
+    prot = CompressionProtocol(alpha_min=1.2, steps=2, alpha_start=1.3, unload=True)
+    np.testing.assert_allclose(prot.alphas(1.43), [1.43, 1.3, 1.25, 1.2], rtol=1e-15)
+    np.testing.assert_allclose(prot.unload_alphas(1.43)[:2], [1.25, 1.3], rtol=1e-15)
+    with pytest.raises(ValueError, match="alpha_start = 1.2 is out of range; allowed above"):
+        CompressionProtocol(alpha_min=1.2, alpha_start=1.2)
+    with pytest.raises(ValueError, match="alpha_start = 1.5 is out of range; allowed below"):
+        prot.__class__(alpha_min=1.2, alpha_start=1.5).alphas(1.43)
 
 
 def test_interrupted_run_keeps_its_points(tmp_path):

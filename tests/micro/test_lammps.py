@@ -121,6 +121,21 @@ def test_perfect_bcc_matches_closed_form():
     assert "lepton" in curve.provenance["pair_style"]
 
 
+def test_alpha_start_gives_the_same_schedule_on_both_backends():
+    """alpha0, then alpha_start ... alpha_min: LAMMPS and ours on the same points, both
+    on the closed form of the perfect lattice."""
+    from micro.compress import compress
+
+    packing = pk.bcc(cells=2, diameter=D)
+    prot = CompressionProtocol(alpha_min=1.2, steps=2, force_tol_rel=1e-8, alpha_start=1.3)
+    lmp, ours = compress_lammps(packing, LAW, prot), compress(packing, LAW, prot)
+    np.testing.assert_allclose(lmp.alpha, [packing.alpha, 1.3, 1.25, 1.2], rtol=1e-12)
+    np.testing.assert_allclose(ours.alpha, lmp.alpha, rtol=1e-12)
+    pc = lattice_pressure_closed_form("bcc", LAW, D, lmp.alpha)
+    np.testing.assert_allclose(lmp.pressure[1:], pc[1:], rtol=1e-6)
+    np.testing.assert_allclose(ours.pressure[1:], pc[1:], rtol=1e-9)
+
+
 def test_virial_pressure_is_minus_dE_dV():
     """p = -dU/dV along a smooth branch: U_k+1 - U_k = -int p dV (trapezoid), with U from
     LAMMPS' pe and p from its virial (two independent routes). A compressed, DEM-relaxed
