@@ -488,7 +488,7 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
     force, per-particle stress), replacing the file.
     """
     from micro.memory import check_packing_memory
-    from micro.relax import check_initial_overlaps, force_floor, relax
+    from micro.relax import check_initial_overlaps, check_solver, force_floor, relax
 
     if not isinstance(protocol, CompressionProtocol):
         raise ValueError("protocol must be a CompressionProtocol")
@@ -496,10 +496,7 @@ def compress(packing, law, protocol: CompressionProtocol, progress=None,
     alpha0 = packing.alpha
     targets = protocol.alphas(alpha0)
     check_initial_overlaps(packing, law)
-    if protocol.solver != "fire" and law.has_history:
-        raise ValueError(f"solver = {protocol.solver!r} is out of range for the contact law "
-                         f"{type(law).__name__} (it has history, not a potential); allowed "
-                         "'fire'")
+    check_solver(protocol.solver, law)
     t0 = time.perf_counter()
     rows: list[tuple] = []
     not_conv: list[dict] = []

@@ -355,6 +355,17 @@ def force_floor(law, radii, force_tol_rel: float) -> float:
     return float(force_tol_rel) * float(law.force(1e-4 * d_mean, 0.5 * d_mean, 0.5 * d_mean))
 
 
+def check_solver(solver: str, law) -> None:
+    """ValueError unless ``solver`` (:data:`SOLVERS`) can relax packings under ``law``:
+    Newton needs a potential (a law without history)."""
+    if solver not in SOLVERS:
+        raise ValueError(f"solver = {solver!r} is out of range; allowed {', '.join(SOLVERS)}")
+    if solver != "fire" and has_history(int(law.kind)):
+        raise ValueError(f"solver = {solver!r} is out of range for the contact law "
+                         f"{type(law).__name__} (it has history, not a potential); allowed "
+                         "'fire'")
+
+
 def relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 100_000,
           raise_on_fail: bool = True, force_tol_abs: float = 0.0,
           history=None, solver: str = "fire") -> RelaxResult:
@@ -371,9 +382,7 @@ def relax(packing, law, force_tol_rel: float = 1e-6, max_iter: int = 100_000,
     :func:`_relax_newton`), FIRE as its fallback.
     """
     if solver != "fire":
-        if has_history(int(law.kind)):
-            raise ValueError(f"solver = {solver!r} is out of range for a contact law with "
-                             "history (not a potential); allowed 'fire'")
+        check_solver(solver, law)
         return _relax_newton(packing, law, force_tol_rel, max_iter, raise_on_fail,
                              force_tol_abs, solver)
     if not (0.0 < force_tol_rel < 1.0):
@@ -417,8 +426,6 @@ def _relax_newton(packing, law, force_tol_rel, max_iter, raise_on_fail, force_to
                   solver) -> RelaxResult:
     """relax(solver="newton"): micro.newton.newton_relax with FIRE as its fallback, the
     result as a RelaxResult (iterations: Newton's outer ones plus FIRE's)."""
-    if solver not in SOLVERS:
-        raise ValueError(f"solver = {solver!r} is out of range; allowed {SOLVERS}")
     if int(max_iter) < 0:
         raise ValueError(f"max_iter = {max_iter} is out of range; allowed >= 0")
     from micro.newton import newton_relax

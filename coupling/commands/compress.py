@@ -212,7 +212,10 @@ def run(args) -> int:
 
         table_points = check_table_points(TABLE_POINTS_DEFAULT if table_points is None
                                           else table_points)
-    build_law(args)  # the law's parameters are checked before any packing is made
+    from micro.relax import check_solver
+
+    # the law's parameters and the solver are checked before any packing is made
+    check_solver(getattr(args, "solver", "fire"), build_law(args))
     protocol = CompressionProtocol(alpha_min=args.alpha_min, steps=args.steps,
                                    unload=args.unload, force_tol_rel=args.force_tol,
                                    max_iter=args.max_iter,
@@ -223,10 +226,9 @@ def run(args) -> int:
                                    alpha_start=getattr(args, "alpha_start", None))
     packing = build_packing(args)
     law = build_law(args, len(packing.material_names))
-    protocol.alphas(packing.alpha)  # validates alpha_min against alpha0 before any work
+    targets = protocol.alphas(packing.alpha)  # checks alpha_min and alpha_start first
     t0 = time.perf_counter()
-    planned = (len(protocol.alphas(packing.alpha))
-               + (args.steps * protocol.unload_refine if args.unload else 0))
+    planned = len(targets) + (args.steps * protocol.unload_refine if args.unload else 0)
     if args.backend == "lammps":
         from micro.lammps import compress_lammps
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -247,7 +248,7 @@ def test_trace_logs_every_outer_iteration_and_the_eigenvalue_check():
     assert res.converged and len(steps) == rep.iterations > 0
     assert [d["iteration"] for d in steps] == list(range(1, rep.iterations + 1))
     # the energy before an accepted step is above the energy before the next one
-    for a, b in zip(steps, steps[1:]):
+    for a, b in itertools.pairwise(steps):
         assert b["energy"] < a["energy"] if a["accepted"] else b["energy"] == a["energy"]
     assert all(d["max_force"] > d["tolerance"] for d in steps)
     checks = [d for d in log if d["event"] == "eigenvalue"]
